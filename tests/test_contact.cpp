@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "world/world.hpp"
@@ -27,9 +29,11 @@ Momenta momenta(const Particles& p) {
   return m;
 }
 
-Scene collision_scene(const std::string& tangential, double gamma, double dt = 2.5e-6) {
+Scene collision_scene(const std::string& tangential, double gamma, double dt = 2.5e-6,
+                      const std::string& scheme = "gear5") {
   Scene s;
   s.integrator.dt = dt;
+  s.integrator.scheme = scheme;
   s.walls.enabled = false;
   s.gravity.enabled = false;
   s.contact.tangential = tangential;
@@ -49,6 +53,7 @@ Scene collision_scene(const std::string& tangential, double gamma, double dt = 2
 }  // namespace
 
 class Collision : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
+class CollisionScheme : public ::testing::TestWithParam<std::tuple<std::string, double, std::string>> {};
 
 namespace {
 
@@ -57,8 +62,8 @@ struct Drift {
 };
 
 // Runs a collision for a fixed time and reports the momentum drift.
-Drift collide(const std::string& tangential, double gamma, double dt) {
-  World w = World::from_scene(collision_scene(tangential, gamma, dt));
+Drift collide(const std::string& tangential, double gamma, double dt, const std::string& scheme) {
+  World w = World::from_scene(collision_scene(tangential, gamma, dt, scheme));
   const Momenta before = momenta(w.particles());
   double scale_p = 0, scale_l = 0;
   for (std::size_t i = 0; i < 2; ++i) {
@@ -79,24 +84,48 @@ Drift collide(const std::string& tangential, double gamma, double dt) {
 
 }  // namespace
 
-// Forces act pairwise, equal and opposite, at one point: Σ m v is conserved
-// to round-off by any scheme that is linear in the forces. Σ (x × m v + I ω)
-// is a quadratic invariant, which the Gear corrector keeps only up to its
-// truncation error: near round-off for the frictionless elastic impact, and
-// otherwise an error that must fall as Δt does.
-TEST_P(Collision, ConservesMomentum) {
-  const auto [tangential, gamma] = GetParam();
-  const Drift d = collide(tangential, gamma, 2.5e-6);
+// Forces act pairwise, equal and opposite, at one point, and each evaluation
+// balances Σ (x × F + τ) to round-off (tested below), so:
+// - Σ m v is conserved to round-off by every scheme (all are linear in the forces);
+// - velocity Verlet conserves Σ (x × m v + I ω) to round-off too, with
+//   friction and damping: a kick changes it by Δt/2 Σ (x × F + τ) = 0 and a
+//   drift leaves x × m v unchanged (v × v = 0);
+// - the Gear corrector keeps that quadratic invariant only up to its
+//   truncation error (no linear multistep or Taylor predictor–corrector
+//   conserves quadratic invariants exactly): near round-off for the
+//   frictionless elastic impact, otherwise an error that must fall with Δt.
+// Measured (|ΔL| / Σ(|x||mv| + I|ω|), Δt = 2.5e-6, 4,000 steps): verlet
+// 5e-14 … 1.8e-13 in every case (round-off, below); gear5 2e-14 frictionless
+// and undamped, up to 1.5e-11 with friction or damping (falls with Δt).
+TEST_P(CollisionScheme, ConservesMomentum) {
+  const auto [tangential, gamma, scheme] = GetParam();
+  const Drift d = collide(tangential, gamma, 2.5e-6, scheme);
+  std::printf("%s %s gamma %g: |dp| %.2e |dL| %.2e\n", scheme.c_str(), tangential.c_str(), gamma, d.linear, d.angular);
   EXPECT_LT(d.linear, 1e-13);
+  if (scheme == "verlet") {
+    // Round-off accumulates with the number of steps (measured: 1e-15 … 2e-13
+    // at 4,000 steps, 4e-13 … 1e-12 at 16,000, growing as Δt falls, the
+    // signature of round-off): bound steps · ε, at two Δt.
+    for (double dt : {2.5e-6, 6.25e-7}) {
+      const double steps = 0.01 / dt;
+      const double dl = dt == 2.5e-6 ? d.angular : collide(tangential, gamma, dt, scheme).angular;
+      EXPECT_LT(dl, steps * std::numeric_limits<double>::epsilon()) << "dt " << dt;
+    }
+    return;
+  }
   EXPECT_LT(d.angular, 1e-10);
   if (d.angular > 1e-13) {  // above the round-off floor: it must converge
-    const Drift fine = collide(tangential, gamma, 1.25e-6);
+    const Drift fine = collide(tangential, gamma, 1.25e-6, scheme);
     EXPECT_LT(fine.angular, 0.5 * d.angular) << "angular momentum error does not fall with the time step";
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(LawA, CollisionScheme,
+                         ::testing::Combine(::testing::Values("cundall_strack", "anchored", "none"),
+                                            ::testing::Values(0.0, 4.0e3), ::testing::Values("gear5", "verlet")));
+
 INSTANTIATE_TEST_SUITE_P(LawA, Collision,
-                         ::testing::Combine(::testing::Values("cundall_strack", "none"),
+                         ::testing::Combine(::testing::Values("cundall_strack", "anchored", "none"),
                                             ::testing::Values(0.0, 4.0e3)));
 
 // A square resting on the bottom wall: k_n a δ / L_c = m g with L_c = 2R
