@@ -81,6 +81,71 @@ class ComposedLaw {
     return state.touching;
   }
 
+  // The continuous-time evaluation for adaptive integrators: the same forces
+  // at a trial state, without touching the contact table. `xi[k]` is the
+  // elongation of state.spring[k] as the ODE state holds it (parts with
+  // kSpringInState), `dxi[k]` receives its rate; `power` receives rates
+  // (W) instead of energies per step (no sliding: see TangentialRate). A point without a spring (a contact
+  // that began inside the event interval) has no tangential force until the
+  // world starts its spring at the interval's end. Spring continuation
+  // follows interact(): exact matches first, then unclaimed springs that
+  // continue into a point's feature (hence a first pass over the points when
+  // the law has continuation and the pair has springs).
+  template <class Other, class Apply>
+  void rates(const Body& i, const Other& j, const ContactState& state, const double* xi, double* dxi,
+             EnergyFlows& power, Apply&& apply) const {
+    unsigned exact = 0;  // springs some point matches by feature
+    if constexpr (Tangential::kHasHistory && kContinues) {
+      if (state.springs > 0)
+        normal_.points(i, j, [&](const ContactPoint& g) {
+          for (int k = 0; k < state.springs; ++k)
+            if (state.spring[k].feature == g.feature) exact |= 1u << k;
+        });
+    }
+    unsigned claimed = exact;
+    normal_.points(i, j, [&](const ContactPoint& g) {
+      const Vec2 n = g.normal;
+      const Vec2 t = perp(n);
+      double f_n = g.fn, f_t = 0.0;
+      if constexpr (Tangential::kHasHistory || Damping::kActive || Normal::kNeedsWork) {
+        const Vec2 v = velocity_at(j, g.point) - velocity_at(i, g.point);
+        const double v_n = v.dot(n), v_t = v.dot(t);
+        if constexpr (Normal::kNeedsWork) power.normal_work += g.fn * v_n;
+        if constexpr (Tangential::kHasHistory) {
+          int k = -1;
+          for (int q = 0; q < state.springs && k < 0; ++q)
+            if (state.spring[q].feature == g.feature) k = q;
+          if constexpr (kContinues) {
+            for (int q = 0; q < state.springs && k < 0; ++q)
+              if (!(claimed & (1u << q)) && Normal::continues(state.spring[q].feature, g.feature)) {
+                k = q;
+                claimed |= 1u << q;
+              }
+          }
+          if (k >= 0) {
+            const Spring& s = state.spring[static_cast<std::size_t>(k)];
+            const double x = Tangential::kSpringInState ? xi[k] : s.xi;
+            const TangentialRate r = tangential_.rate(s, x, i, j, TangentialInput{g.point, t, v_t, g.fn, 0.0});
+            f_t = r.force;
+            if constexpr (Tangential::kSpringInState) dxi[k] = r.dxi_dt;
+            Spring shown = s;
+            shown.xi = x;
+            power.tangential_energy += tangential_.energy(shown);
+          }
+        }
+        if constexpr (Damping::kActive) {
+          const Vec2 d = damping_.force(effective_mass(i.mass, j.mass), v_n, v_t);
+          f_n += d.x();
+          f_t += d.y();
+          power.damping -= d.x() * v_n + d.y() * v_t;
+        }
+      }
+      power.normal_energy += g.energy;
+      apply(g.point, Vec2(f_n * n + f_t * t));
+    });
+    (void)xi, (void)dxi;
+  }
+
   const Normal& normal() const { return normal_; }
   const Tangential& tangential() const { return tangential_; }
 

@@ -71,6 +71,19 @@ struct TangentialOutput {
   double slip_dissipation = 0;  // J this step
 };
 
+// The continuous-time form of a tangential part, for adaptive integrators
+// (CVODE), which evaluate the forces at trial states and must not change the
+// contact table. Within an event interval the force is capped at μ f_n but
+// nothing slides: the elongation runs on, and the world applies the Coulomb
+// rule (and books its dissipation) at the interval's end, as a fixed step
+// does at the step's end. That keeps the right-hand side continuous (a
+// switch to dξ/dt = 0 at the cap chatters along the moving cap and stalls
+// the solver).
+struct TangentialRate {
+  double force = 0;   // spring force on j along t
+  double dxi_dt = 0;  // rate of the elongation (parts whose ξ is an ODE state)
+};
+
 inline double effective_mass(double mi, double mj) { return 1.0 / (1.0 / mi + 1.0 / mj); }
 
 }  // namespace sprat

@@ -12,17 +12,19 @@ add_library(sprat_core STATIC
   neighbours/verlet_list.cpp
   integrators/gear.cpp
   integrators/verlet.cpp
+  integrators/cvode.cpp
   io/scene.cpp
   io/csv.cpp
 )
 target_include_directories(sprat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sprat_core
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus sprat_warnings)
+  PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial sprat_warnings)
 
 add_library(sprat_lib STATIC
   packing/sample.cpp
   world/world.cpp
+  world/adaptive_step.cpp
   loading/protocol.cpp
   loading/collision.cpp
   measure/measurements.cpp

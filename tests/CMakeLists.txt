@@ -26,3 +26,5 @@ target_link_libraries(test_dependencies PRIVATE fcl SUNDIALS::cvode SUNDIALS::nv
 add_dependencies(test_experiment sprat)
 target_compile_definitions(test_experiment PRIVATE SPRAT_BINARY="$<TARGET_FILE:sprat>"
                            SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+sprat_test(test_cvode)
+target_compile_definitions(test_cvode PRIVATE SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -21,6 +21,11 @@
 // left free (it follows the overlap). The force −k_t ξ t is not the exact
 // gradient of ½ k_t ξ² (t turns with the configuration), so the energy
 // stored is path independent but its work over a loop need not vanish.
+//
+// Continuous form (adaptive integrators): ξ is a function of the
+// configuration, so no ODE state; the force is capped, and the anchors move
+// at the end of the event interval (TangentialRate).
+#include <algorithm>
 #include <cmath>
 
 #include "contact_models/contact.hpp"
@@ -30,6 +35,7 @@ namespace sprat {
 class AnchoredSpring {
  public:
   static constexpr bool kHasHistory = true;
+  static constexpr bool kSpringInState = false;  // ξ follows from the anchors
   explicit AnchoredSpring(SpringSettings s) : s_(s) {}
 
   template <class Other>
@@ -65,6 +71,18 @@ class AnchoredSpring {
     s.xi = xi;  // kept for measurements and output
     out.force = -s_.k_t * xi;
     return out;
+  }
+  template <class Other>
+  TangentialRate rate(const Spring& s, double, const Body& i, const Other& j, const TangentialInput& in) const {
+    const Frame fi(i), fj(j);
+    Vec2 anchor_i = s.anchor_i, anchor_j = s.anchor_j;
+    if (anchor_i.isZero(0) && anchor_j.isZero(0)) {  // restored without anchors (see force)
+      anchor_i = fi.to_body(in.point - 0.5 * s.xi * in.tangent);
+      anchor_j = fj.to_body(in.point + 0.5 * s.xi * in.tangent);
+    }
+    const double xi = (fj.to_world(anchor_j) - fi.to_world(anchor_i)).dot(in.tangent);
+    const double cap = s_.mu * in.fn / s_.k_t;
+    return {-s_.k_t * std::clamp(xi, -cap, cap), 0.0};
   }
   double energy(const Spring& s) const { return 0.5 * s_.k_t * s.xi * s.xi; }
 

@@ -12,6 +12,11 @@
 // of entry i: a held degree of freedom). All schemes share one force routine:
 // predict → forces at the predicted state → correct.
 //
+// An adaptive scheme (CVODE) has no predict/correct: it integrates the
+// world's right-hand side over one event interval of length dt() (see
+// integrators/cvode.hpp; the world calls adaptive()). Its from_scheme takes
+// (scheme, dt, rtol, atol).
+//
 // Integrator holds the scheme chosen once from the scene, together with one
 // history per block of degrees of freedom, in a std::variant: one visit per
 // block per call, never a virtual call per degree of freedom.
@@ -26,6 +31,7 @@
 #include <utility>
 #include <variant>
 
+#include "integrators/cvode.hpp"
 #include "integrators/gear.hpp"
 #include "integrators/verlet.hpp"
 
@@ -33,7 +39,7 @@ namespace sprat {
 
 // Registration: one line per scheme (method type). The scene's names are
 // matched by each method's from_scheme, in this order.
-using IntegratorMethods = std::variant<GearPredictorCorrector, VelocityVerlet>;
+using IntegratorMethods = std::variant<GearPredictorCorrector, VelocityVerlet, CvodeIntegrator>;
 
 // The blocks of degrees of freedom the world integrates, each with its history.
 enum class Block : int { translation = 0, rotation = 1, walls = 2 };
@@ -69,11 +75,18 @@ class Integrator {
 
   // The method registered under the scene's [integrator] scheme name;
   // std::invalid_argument if none is.
-  static Integrator from_scheme(std::string_view scheme, double dt) {
+  // rtol, atol: tolerances of the adaptive schemes (ignored by the others).
+  static Integrator from_scheme(std::string_view scheme, double dt, double rtol = 1e-8, double atol = 1e-12) {
     std::optional<Integrator> found;
     auto try_one = [&]<class M>(std::type_identity<M>) {
-      if (!found)
-        if (std::optional<M> m = M::from_scheme(scheme, dt)) found.emplace(std::move(*m));
+      if (found) return;
+      std::optional<M> m;
+      if constexpr (kAdaptive<M>) {
+        m = M::from_scheme(scheme, dt, rtol, atol);
+      } else {
+        m = M::from_scheme(scheme, dt);
+      }
+      if (m) found.emplace(std::move(*m));
     };
     [&]<class... M>(std::type_identity<std::variant<M...>>) {
       (try_one(std::type_identity<M>{}), ...);
@@ -90,14 +103,30 @@ class Integrator {
   std::size_t size(Block b) const {
     return std::visit([&](const auto& s) { return s.history[index(b)].size(); }, state_);
   }
+  // The fixed-step interface; no-ops for an adaptive scheme.
   void start(Block b, std::span<const double> a) {
-    std::visit([&](auto& s) { s.method.start(a, s.history[index(b)]); }, state_);
+    std::visit([&]<class S>(S& s) {
+      if constexpr (!kAdaptive<decltype(s.method)>) s.method.start(a, s.history[index(b)]);
+    }, state_);
   }
   void predict(Block b, std::span<double> x, std::span<double> v) {
-    std::visit([&](auto& s) { s.method.predict(x, v, s.history[index(b)]); }, state_);
+    std::visit([&]<class S>(S& s) {
+      if constexpr (!kAdaptive<decltype(s.method)>) s.method.predict(x, v, s.history[index(b)]);
+    }, state_);
   }
   void correct(Block b, std::span<double> x, std::span<double> v, std::span<const double> a) {
-    std::visit([&](auto& s) { s.method.correct(x, v, a, s.history[index(b)]); }, state_);
+    std::visit([&]<class S>(S& s) {
+      if constexpr (!kAdaptive<decltype(s.method)>) s.method.correct(x, v, a, s.history[index(b)]);
+    }, state_);
+  }
+  // The adaptive solver in use, or nullptr for a fixed-step scheme.
+  CvodeIntegrator* adaptive() {
+    auto* s = std::get_if<SchemeState<CvodeIntegrator>>(&state_);
+    return s ? &s->method : nullptr;
+  }
+  const CvodeIntegrator* adaptive() const {
+    const auto* s = std::get_if<SchemeState<CvodeIntegrator>>(&state_);
+    return s ? &s->method : nullptr;
   }
   // Forgets the motion stored for entry i of block b (a held degree of freedom).
   void clear(Block b, std::size_t i) {
@@ -112,6 +141,8 @@ class Integrator {
   const State& state() const { return state_; }
 
  private:
+  template <class M>
+  static constexpr bool kAdaptive = std::is_same_v<M, CvodeIntegrator>;
   static std::size_t index(Block b) { return static_cast<std::size_t>(b); }
 
   double dt_;

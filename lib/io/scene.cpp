@@ -30,7 +30,7 @@ using namespace std::string_view_literals;
 // Allowed values of the string enums: adding a law or a scheme is one line.
 constexpr std::array kContactLaws{"overlap_area"sv, "spheropolygon"sv};
 constexpr std::array kTangentialModels{"cundall_strack"sv, "anchored"sv, "none"sv};
-constexpr std::array kIntegratorSchemes{"gear5"sv, "gear4"sv, "verlet"sv};
+constexpr std::array kIntegratorSchemes{"gear5"sv, "gear4"sv, "verlet"sv, "cvode_adams"sv, "cvode_bdf"sv};
 constexpr std::array kLoadingModes{"decrease"sv, "increase"sv};
 
 // Number of walls (left, right, bottom, top); a spring to wall w has j = -1 - w.

@@ -32,11 +32,11 @@ struct ContactSettings {
 };
 
 struct IntegratorSettings {
-  std::string scheme = "gear5";  // "gear5" (6 values), "gear4" (5 values)
+  std::string scheme = "gear5";  // "gear5" (6 values), "gear4" (5 values), "verlet", "cvode_adams", "cvode_bdf"
   double dt = 2.5e-6;            // s; used when dt_factor is absent
   std::optional<double> dt_factor;  // Δt = dt_factor · √(m_min / k_n) when set
-  double rtol = 1e-8;            // CVODE (later)
-  double atol = 1e-12;
+  double rtol = 1e-8;            // CVODE: relative tolerance
+  double atol = 1e-12;           // CVODE: absolute tolerance, every component in SI units (m, rad, m/s, rad/s)
 };
 
 struct MaterialSettings {

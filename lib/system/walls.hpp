@@ -35,6 +35,8 @@ class Walls {
   static Vec2 inward_normal(int w);
   double offset(int w) const;  // inward·x on the wall's face
   double normal_velocity(int w) const { return velocity[w]; }  // along its axis
+  // The component of v along wall w's axis: x for left/right, y for bottom/top.
+  static double along_axis(int w, const Vec2& v) { return w == kLeft || w == kRight ? v.x() : v.y(); }
 
   // Stress control: σ1 on the top wall, σ2 on the right wall (N/m).
   void set_stress(double sigma1, double sigma2) { sigma1_ = sigma1, sigma2_ = sigma2; }

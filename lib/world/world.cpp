@@ -6,25 +6,12 @@
 #include <limits>
 
 #include "packing/sample.hpp"
+#include "world/phase_timer.hpp"
 
 namespace sprat {
 
 namespace {
 
-class PhaseTimer {
- public:
-  explicit PhaseTimer(double& sink) : sink_(sink), start_(std::chrono::steady_clock::now()) {}
-  ~PhaseTimer() { sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
-  PhaseTimer(const PhaseTimer&) = delete;
-  PhaseTimer& operator=(const PhaseTimer&) = delete;
-
- private:
-  double& sink_;
-  std::chrono::steady_clock::time_point start_;
-};
-
-// Wall axis component: x for the left/right walls, y for the bottom/top walls.
-double along_axis(int w, const Vec2& v) { return w == kLeft || w == kRight ? v.x() : v.y(); }
 
 }  // namespace
 
@@ -91,7 +78,7 @@ World World::from_scene(const Scene& scene) {
   // The scheme is chosen here, once ([integrator] scheme; integrators/integrator.hpp).
   std::optional<Integrator> integrator;
   try {
-    integrator.emplace(Integrator::from_scheme(scene.integrator.scheme, dt));
+    integrator.emplace(Integrator::from_scheme(scene.integrator.scheme, dt, scene.integrator.rtol, scene.integrator.atol));
   } catch (const std::invalid_argument& e) {
     throw SceneError(scene.source + ": integrator.scheme: " + e.what());
   }
@@ -131,15 +118,20 @@ void World::initialise() {
   integrator_.start(Block::translation, translation_acceleration_);
   integrator_.start(Block::rotation, rotation_acceleration_);
   if (walls_) integrator_.start(Block::walls, walls_->accelerations());
+  adaptive_.valid = false;
   initialised_ = true;
 }
 
 void World::step() {
   if (!initialised_) initialise();
-  predict();
-  update_neighbours();
-  compute_forces(integrator_.dt());
-  correct();
+  if (CvodeIntegrator* solver = integrator_.adaptive()) {
+    advance_adaptive(*solver);
+  } else {
+    predict();
+    update_neighbours();
+    compute_forces(integrator_.dt());
+    correct();
+  }
   ++steps_;
   time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
 }
@@ -207,7 +199,7 @@ void World::wall_forces(const Law& law, double dt, EnergyFlows& flows) {
         continue;
       }
       law.interact(body(i), wall[w], s, dt, flows, [&](const Vec2& point, const Vec2& f) {
-        walls_->force[w] += along_axis(w, f);
+        walls_->force[w] += Walls::along_axis(w, f);
         P.force[i] -= f;
         P.torque[i] -= cross(Vec2(point - P.position[i]), f);
       });

@@ -75,6 +75,18 @@ class World {
  private:
   void predict();
   void update_neighbours();
+  // Adaptive schemes (world/adaptive_step.cpp): one event interval.
+  void advance_adaptive(CvodeIntegrator& solver);
+  void pack_state(std::vector<double>& y, std::vector<double>& scale) const;
+  void unpack_state(std::span<const double> y);
+  void right_hand_side(std::span<const double> y, std::span<double> ydot);
+  template <class Law>
+  void pair_rates(const Law& law, const double* xi, double* dxi, EnergyFlows& power);
+  template <class Law>
+  void wall_rates(const Law& law, const double* xi, double* dxi, EnergyFlows& power);
+  void layout_springs();
+  bool state_changed_outside() const;
+  bool springs_in_state() const;
   void compute_forces(double history_dt);
   void correct();
   template <class Law>
@@ -99,6 +111,31 @@ class World {
   std::uint64_t steps_ = 0;
   PhaseTimes times_;
   EnergyAccumulators ledger_;
+
+  // The adaptive solver's view of the world (unused by fixed-step schemes).
+  // State vector: [x (2N), θ (N), wall positions (W), v (2N), ω (N), wall
+  // velocities (W), ξ of each spring in `springs` order (laws whose ξ is an
+  // ODE state), four ledger integrals]. The spring layout is frozen
+  // between restarts (a spring started, dropped or renamed forces one);
+  // pair_offset / wall_offset map each contact to its first ξ slot.
+  struct AdaptiveState {
+    bool valid = false;  // false: restart before the next interval
+    std::vector<double> y, ydot, scale;
+    struct SpringKey {
+      std::uint32_t i, j, feature;  // j = ~w for wall w
+      friend bool operator==(const SpringKey&, const SpringKey&) = default;
+    };
+    std::vector<SpringKey> springs, previous_springs;
+    std::vector<Spring> spring_values;  // as the last interval ended, before the sync
+    // ξ the solver integrates = table ξ + offset: the Coulomb rule at an
+    // interval's end moves the offset, not the solver's state, so a sliding
+    // contact costs no restart (its capped force is the same either side).
+    std::vector<double> xi_offset, xi_effective;
+    std::vector<std::uint32_t> pair_offset, wall_offset;  // into the ξ block
+    std::array<double, 4> ledger{};  // ledger integrals at the end of the last interval
+    Vec2 gravity = Vec2::Zero();
+    std::array<bool, 4> wall_fixed{};
+  } adaptive_;
 };
 
 // Δt from the scene: dt_factor · √(m_min/k_n) when dt_factor is set, else dt.
