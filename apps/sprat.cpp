@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bench.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -43,11 +44,20 @@ int main(int argc, char** argv) {
   compare->add_flag("--force", opt.force, "overwrite results already in the output folder");
   compare->add_flag("--quiet", opt.quiet, "no progress line");
 
+  auto* bench = app.add_subcommand("bench", "benchmarks of the engine");
+  bench->require_subcommand(1);
+  sprat::app::BenchOptions bench_opt;
+  auto* bench_stability = sprat::app::add_bench_stability(*bench, bench_opt);
+  sprat::app::AccuracyOptions accuracy_opt;
+  auto* bench_accuracy = sprat::app::add_bench_accuracy(*bench, accuracy_opt);
+
   CLI11_PARSE(app, argc, argv);
   opt.progress = isatty(STDERR_FILENO) && !opt.quiet;
   if (pack->parsed()) return sprat::app::run_guarded([&] { return sprat::app::pack(opt); });
   if (prepare->parsed()) return sprat::app::run_guarded([&] { return sprat::app::prepare(opt); });
   if (compare->parsed()) return sprat::app::run_guarded([&] { return sprat::app::compare(opt); });
+  if (bench_stability->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_stability(bench_opt); });
+  if (bench_accuracy->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_accuracy(accuracy_opt); });
   if (collide->parsed()) return sprat::app::run_guarded([&] { return sprat::app::collide(opt); });
   return sprat::app::run_guarded([&] { return sprat::app::ratchet(opt); });
 }

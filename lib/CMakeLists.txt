@@ -31,6 +31,8 @@ add_library(sprat_lib STATIC
   measure/energy.cpp
   measure/linear_fit.cpp
   io/sample_file.cpp
+  bench/stability.cpp
+  bench/accuracy.cpp
 )
 target_link_libraries(sprat_lib
   PUBLIC sprat_core sprat_contact_models

@@ -1,0 +1,161 @@
+#include "bench.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "bench/accuracy.hpp"
+#include "bench/stability.hpp"
+#include "io/sample_file.hpp"
+#include "io/scene.hpp"
+
+namespace sprat::app {
+
+namespace {
+
+// The default scene: tests/data/small.toml's 7 × 7 Voronoi sample (seed 3)
+// with its short preparation, Table 1 otherwise.
+Scene small_sample() {
+  Scene s;
+  s.source = "<built-in 7x7 sample>";
+  SampleSettings sample;
+  sample.cells_x = 7;
+  sample.cells_y = 7;
+  sample.seed = 3;
+  s.sample = sample;
+  s.preparation.deposition_time = 0.01;
+  s.preparation.ramp_time = 0.005;
+  s.preparation.max_time = 0.05;
+  s.preparation.kinetic_threshold = 1e-8;
+  return s;
+}
+
+const std::vector<std::string> kSchemes{"gear5", "gear4", "verlet"};  // the fixed-step schemes
+
+}  // namespace
+
+CLI::App* add_bench_stability(CLI::App& bench, BenchOptions& o) {
+  auto* c = bench.add_subcommand(
+      "stability", "largest stable time step per scheme and contact law, in units of sqrt(m_min/k_n), by bisection "
+                   "on a dense packing");
+  c->add_option("scene", o.scene,
+                "scene file: a [sample] (prepared once per law) or a prepared sample with explicit particles (its "
+                "own law only); default: a built-in 7x7 sample");
+  c->add_option("--steps", o.steps, "steps per probe (default 2000)")->check(CLI::PositiveNumber);
+  c->add_option("--tolerance", o.tolerance, "relative width of the final bracket (default 0.01)")
+      ->check(CLI::PositiveNumber);
+  c->add_flag("--as-scene", o.as_scene, "keep the scene's damping and friction (default: undamped, frictionless)");
+  c->add_flag("--json", o.json, "print the results as JSON");
+  c->add_flag("-v,--verbose", o.verbose, "print every probe (factor, steps run, largest energy ratio, why unstable)");
+  return c;
+}
+
+int bench_stability(const BenchOptions& o) {
+  const Scene scene = o.scene.empty() ? small_sample() : load_scene(o.scene);
+  StabilitySettings s;
+  s.steps = o.steps;
+  s.tolerance = o.tolerance;
+  s.undamped = !o.as_scene;
+  const std::vector<StabilityResult> results = stability_table(scene, kSchemes, s);
+
+  if (o.verbose)
+    for (const StabilityResult& r : results)
+      for (const StabilityProbe& p : r.probes)
+        std::cerr << fmt::format("{:<7} {:<14} f = {:<10.5g} {:<9} {:>6} steps, max E/E0 = {:<10.4g} {}\n", r.scheme,
+                                 r.law, p.factor, p.stable ? "stable" : "unstable", p.steps, p.energy_ratio, p.reason);
+  if (o.json) {
+    std::string rows;
+    for (const StabilityResult& r : results) {
+      if (!rows.empty()) rows += ", ";
+      rows += fmt::format(
+          "{{\"scheme\": \"{}\", \"law\": \"{}\", \"factor\": {}, \"unstable_factor\": {}, \"time_unit\": {}, "
+          "\"dt\": {}, \"particles\": {}, \"probes\": {}}}",
+          r.scheme, r.law, r.factor, r.unstable_factor, r.time_unit, r.factor * r.time_unit, r.particles,
+          r.probes.size());
+    }
+    std::cout << fmt::format("{{\"scene\": \"{}\", \"steps\": {}, \"growth\": {}, \"tolerance\": {}, "
+                             "\"undamped\": {}, \"results\": [{}]}}\n",
+                             scene.source, s.steps, s.growth, s.tolerance, s.undamped, rows);
+    return 0;
+  }
+  std::vector<std::string> laws;
+  for (const StabilityResult& r : results)
+    if (std::find(laws.begin(), laws.end(), r.law) == laws.end()) laws.push_back(r.law);
+  std::cout << fmt::format(
+      "largest stable dt / sqrt(m_min/k_n) on {} ({}; {} steps per probe; unstable: energy x{:g} or non-finite; "
+      "bracket to {:g} %)\n",
+      scene.source, s.undamped ? "undamped, frictionless" : "the scene's damping and friction", s.steps, s.growth,
+      100 * s.tolerance);
+  std::cout << fmt::format("{:<8}", "scheme");
+  for (const std::string& law : laws) std::cout << fmt::format(" {:>24}", law);
+  std::cout << "\n";
+  for (const std::string& scheme : kSchemes) {
+    std::cout << fmt::format("{:<8}", scheme);
+    for (const std::string& law : laws)
+      for (const StabilityResult& r : results)
+        if (r.scheme == scheme && r.law == law)
+          std::cout << fmt::format(" {:>24}", r.unstable_factor > 0 ? fmt::format("{:.3f} (<{:.3f})", r.factor,
+                                                                                   r.unstable_factor)
+                                                                     : fmt::format(">= {:.3f}", r.factor));
+    std::cout << "\n";
+  }
+  for (const std::string& law : laws)
+    for (const StabilityResult& r : results)
+      if (r.law == law) {
+        std::cout << fmt::format("{}: {} particles, sqrt(m_min/k_n) = {:.4g} s\n", law, r.particles, r.time_unit);
+        break;
+      }
+  return 0;
+}
+
+CLI::App* add_bench_accuracy(CLI::App& bench, AccuracyOptions& o) {
+  auto* c = bench.add_subcommand("accuracy", "work-precision: wall time against error for every scheme and time step "
+                                             "(or tolerance) on reference problems");
+  c->add_option("--out", o.out, "folder for workprecision.csv (default out/bench)");
+  c->add_option("--problem", o.problems, "hexagons and/or cycle49 (default: both)")
+      ->check(CLI::IsMember({"hexagons", "cycle49"}));
+  c->add_flag("--force", o.force, "overwrite an existing workprecision.csv");
+  return c;
+}
+
+int bench_accuracy(const AccuracyOptions& o) {
+  const std::string path = o.out + "/workprecision.csv";
+  if (!o.force && std::filesystem::exists(path))
+    throw SceneError(path + " exists: pass --force to overwrite it");
+  std::filesystem::create_directories(o.out);
+  AccuracySettings settings;
+  settings.cycle_scene = small_sample();
+  settings.cycle_scene.loading.period = 0.005;  // tests/data/small.toml's short cycle
+  settings.cycle_scene.output.every = 200;
+  settings.problems = o.problems;
+  std::cout << fmt::format("{:<9} {:<12} {:>10} {:>8} {:>10} {:>12} {:>11} {:>11}\n", "problem", "scheme", "dt", "rtol",
+                           "seconds", "traj err/l", "energy err", "gamma err");
+  const std::vector<WorkPrecisionPoint> points = run_accuracy(settings, [](const WorkPrecisionPoint& p) {
+    std::cout << fmt::format("{:<9} {:<12} {:>10.4g} {:>8.0e} {:>10.4g} {:>12.4g} {:>11.4g} {:>11.4g}\n", p.problem,
+                             p.scheme, p.dt, p.rtol, p.seconds, p.trajectory_error, p.energy_error, p.gamma_error)
+              << std::flush;
+  });
+  std::string csv = "problem,scheme,dt,rtol,seconds,steps_per_second,trajectory_error,energy_error,gamma_error\n";
+  for (const WorkPrecisionPoint& p : points)
+    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", p.problem, p.scheme, p.dt, p.rtol, p.seconds, p.steps_per_second,
+                       p.trajectory_error, p.energy_error, p.gamma_error);
+  write_text_file(path, csv);
+  for (const std::string& problem : o.problems) {
+    std::cout << fmt::format("Pareto front, {} (fastest first; no other run is both faster and more accurate):\n",
+                             problem);
+    for (std::size_t k : pareto_front(points, problem)) {
+      const WorkPrecisionPoint& p = points[k];
+      std::cout << fmt::format("  {:<12} dt {:.4g}{}  {:.4g} s  error {:.3g} l\n", p.scheme, p.dt,
+                               p.rtol > 0 ? fmt::format(" rtol {:.0e}", p.rtol) : "", p.seconds, p.trajectory_error);
+    }
+  }
+  std::cout << "wrote " << path << " (plot: validation/plot_workprecision.py " << path << ")\n";
+  return 0;
+}
+
+}  // namespace sprat::app

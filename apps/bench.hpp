@@ -1,0 +1,40 @@
+#pragma once
+// `sprat bench ...`: benchmarks of the engine (thin over lib/bench).
+//   sprat bench stability [SCENE] [--steps N] [--json]
+//     largest stable Δt per scheme and law, in units of √(m_min/k_n)
+//     (lib/bench/stability.hpp says how it is measured).
+//   sprat bench accuracy [--out DIR] [--problem NAME]...
+//     work–precision: wall time against error per scheme and Δt / rtol
+//     (lib/bench/accuracy.hpp); writes DIR/workprecision.csv, prints the
+//     Pareto front of each problem.
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace sprat::app {
+
+struct BenchOptions {
+  std::string scene;        // empty: the built-in 7 × 7 sample (that of tests/data/small.toml)
+  int steps = 2000;         // steps per stability probe
+  double tolerance = 0.01;  // bisection ends when f_unstable / f_stable − 1 < tolerance
+  bool as_scene = false;    // keep the scene's damping and friction (default: undamped, frictionless)
+  bool json = false;
+  bool verbose = false;     // print every probe
+};
+
+// Registers `stability` as a subcommand of `bench`.
+CLI::App* add_bench_stability(CLI::App& bench, BenchOptions& o);
+int bench_stability(const BenchOptions& o);
+
+struct AccuracyOptions {
+  std::string out = "out/bench";
+  std::vector<std::string> problems = {"hexagons", "cycle49"};
+  bool force = false;
+};
+CLI::App* add_bench_accuracy(CLI::App& bench, AccuracyOptions& o);
+int bench_accuracy(const AccuracyOptions& o);
+
+}  // namespace sprat::app
