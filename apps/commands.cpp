@@ -164,6 +164,9 @@ int run_guarded(const std::function<int()>& command) {
   } catch (const UsageError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const InstabilityError& e) {
+    std::cerr << "error: " << e.what() << "\n(the results written so far are kept)\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

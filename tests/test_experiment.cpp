@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "io/sample_file.hpp"
@@ -215,4 +216,61 @@ TEST(Experiment, CollideReportsEnergyAndMomentum) {
   EXPECT_LT(std::abs(value("relative_energy_change")), 1e-6);
   EXPECT_GT(value("restitution"), 0.0);
   EXPECT_GT(value("contact_duration"), 0.0);
+}
+
+// A time step above the stability limit (0.7 √(m_min/k_n) with gear5 on the
+// prepared 49-grain sample; the limit is ≈ 0.5–0.6, `sprat bench stability`)
+// is caught within a few dozen steps (measured: step 26), long before any
+// NaN: exit code 3, a message naming the step, the particle and an estimated
+// stable Δt, and the rows written until then kept, all finite.
+TEST(Experiment, UnstableRunStopsWithExitCode3AndKeepsItsResults) {
+  const fs::path d = fresh_dir("unstable");
+  std::string log;
+  ASSERT_EQ(run(kSprat + " ratchet " + (kData / "small.toml").string() + " --quiet --out " + (d / "prep").string(), &log), 0)
+      << log;
+  const fs::path scene = d / "unstable.toml";
+  std::ofstream(scene) << "[sample]\ncells_x = 7\ncells_y = 7\nseed = 3\n[integrator]\ndt_factor = 0.7\n"
+                       << "[loading]\nperiod = 0.005\ncycles = 2\n[output]\nevery = 20\n";
+  ASSERT_EQ(run(kSprat + " ratchet " + scene.string() + " --quiet --sample " + (d / "prep" / "prepared.toml").string() +
+                    " --out " + (d / "run").string(),
+                &log),
+            3)
+      << log;
+  for (const char* part : {"numerically unstable at step ", "particle ", "estimated stable time step", "kept"})
+    EXPECT_NE(log.find(part), std::string::npos) << part << " missing in: " << log;
+  const auto series = read_csv(d / "run" / "timeseries.csv");
+  EXPECT_GE(series.size(), 1u) << "the rows written before the instability are gone";
+  for (const auto& row : series)
+    for (double v : row) EXPECT_TRUE(std::isfinite(v));
+  fs::remove_all(d);
+}
+
+// [loading] perturbation: every particle moved by at most perturbation · ℓ per
+// axis at the start of cycling, the same displacements for the same seed.
+TEST(Experiment, PerturbationMovesEveryParticleByAtMostEpsilonEll) {
+  using namespace sprat;
+  Scene scene = load_scene((kData / "small.toml").string());
+  scene.loading.cycles = 0;
+  struct None : CycleObserver {} observer;
+  auto positions = [&](double eps, std::uint64_t seed) {
+    Scene s = scene;
+    s.loading.perturbation = eps;
+    s.loading.perturbation_seed = seed;
+    World w = World::from_scene(s);
+    run_cycles(w, s, observer);
+    return w.particles().position;
+  };
+  const auto base = positions(0, 1), a = positions(1e-15, 1), b = positions(1e-15, 1), c = positions(1e-15, 2);
+  const double ell = scene.sample->cell_size;
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    // 1e-15 ℓ = 1e-17 m is about one ulp of a coordinate ~0.05 m: bound by the
+    // perturbation plus the rounding of the sum.
+    const double ulp = 2 * std::numeric_limits<double>::epsilon() * base[i].cwiseAbs().maxCoeff();
+    EXPECT_LE((a[i] - base[i]).cwiseAbs().maxCoeff(), 1e-15 * ell + ulp) << i;
+    moved += a[i] != base[i];
+    EXPECT_EQ(a[i], b[i]);
+  }
+  EXPECT_GT(moved, base.size() / 2);
+  EXPECT_NE(a, c);
 }

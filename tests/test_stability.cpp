@@ -191,7 +191,11 @@ TEST(Probe, ReportsTheStepAndTheReasonOfAnInstability) {
   const StabilityProbe p = probe_stability(scene, 3.0, s);  // ωΔt = 4.2: |λ| ≈ 15 per step
   EXPECT_FALSE(p.stable);
   EXPECT_LT(p.steps, 5u);
-  EXPECT_NE(p.reason.find("energy grew"), std::string::npos) << p.reason;
+  // Either criterion may fire first: the probe's energy growth or the world's
+  // own detector (a particle moving 0.1 of its size in one step).
+  EXPECT_TRUE(p.reason.find("energy grew") != std::string::npos ||
+              p.reason.find("numerically unstable at step") != std::string::npos)
+      << p.reason;
   const StabilityProbe q = probe_stability(scene, 1.0, s);
   EXPECT_TRUE(q.stable) << q.reason;
   EXPECT_EQ(q.steps, 2000u);

@@ -118,7 +118,15 @@ StabilityProbe probe_stability(const Scene& scene, double factor, const Stabilit
   const double e0 = stability_energy(w, run.contact);
   p.energy_ratio = 1;
   for (int k = 1; k <= s.steps; ++k) {
-    w.step();
+    try {
+      w.step();
+    } catch (const InstabilityError& e) {  // the world's own detector fired first
+      p.stable = false;
+      p.steps = static_cast<std::uint64_t>(k);
+      p.energy_ratio = std::numeric_limits<double>::infinity();
+      p.reason = e.what();
+      return p;
+    }
     p.steps = static_cast<std::uint64_t>(k);
     const std::string bad = non_finite(w);
     const double e = stability_energy(w, run.contact);

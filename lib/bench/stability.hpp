@@ -10,8 +10,9 @@
 //   packing's elastic energy (`kick`, so that every mode is excited from the
 //   first step, not from round-off). The run is UNSTABLE as soon as any
 //   particle or wall coordinate, velocity, force or torque is not finite, or
-//   the energy E = kinetic + elastic exceeds `growth` × E(0); otherwise it is
-//   stable. The elastic energy is law B's potential Σ ½ k_n δ² (exact); law A
+//   the energy E = kinetic + elastic exceeds `growth` × E(0), or the world's
+//   own detector (World::step: a particle moving 0.1 of its size in a step)
+//   throws; otherwise it is stable. The elastic energy is law B's potential Σ ½ k_n δ² (exact); law A
 //   has no potential, so there it is the estimate Σ ½ f_n A/|C| over the
 //   touching contacts (force times the overlap's mean depth A/|C|, A its area
 //   and |C| the contact line's length, over two: exact for a face pressed

@@ -315,6 +315,8 @@ void read_loading(TableReader& r, LoadingSettings& l) {
   r.number("period", l.period, gt(0));
   r.integer("cycles", l.cycles, 0);
   r.choice("mode", l.mode, kLoadingModes);
+  r.number("perturbation", l.perturbation, ge(0));
+  r.integer("perturbation_seed", l.perturbation_seed);
   if (l.mode == "decrease" && l.amplitude > 1.0)
     r.ctx().fail(amp ? line_of(*amp) : r.line(),
                  fmt::format("{}: must be ≤ 1 when loading.mode = \"decrease\" (σ2 = p0 (1 − amplitude) "
@@ -602,6 +604,8 @@ std::string write_scene(const Scene& s, const std::string& extra_comment) {
   o += fmt::format("period = {}\n", fmt_double(l.period));
   o += fmt::format("cycles = {}\n", l.cycles);
   o += fmt::format("mode = {}\n", fmt_string(l.mode));
+  o += fmt::format("perturbation = {}\n", fmt_double(l.perturbation));
+  o += fmt::format("perturbation_seed = {}\n", l.perturbation_seed);
 
   o += "\n[output]\n";
   o += fmt::format("dir = {}\n", fmt_string(s.output.dir));

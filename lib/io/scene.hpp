@@ -90,6 +90,10 @@ struct LoadingSettings {
   int cycles = 20;
   // σ2(t) = p0 ∓ (Δσ/2)(1 − cos(π t / t0)): "decrease" (−, default) or "increase" (+).
   std::string mode = "decrease";
+  // Round-off sensitivity: at the start of cycling every particle is moved by
+  // perturbation · ℓ · (u, v), u, v uniform in [−1, 1] from perturbation_seed.
+  double perturbation = 0.0;
+  std::uint64_t perturbation_seed = 1;
 };
 
 struct OutputSettings {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -99,11 +100,27 @@ std::string loading_formula(const LoadingSettings& l) {
                      l.mode == "increase" ? "+" : "-");
 }
 
+namespace {
+// Moves every particle by size · (u, v), u, v uniform in [−1, 1]: 53-bit
+// uniforms taken straight from the generator's bits, so the same seed gives
+// the same displacements with any standard library.
+void perturb_positions(Particles& p, double size, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uniform = [&] { return 2.0 * static_cast<double>(rng() >> 11) * 0x1p-53 - 1.0; };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double u = uniform(), v = uniform();
+    p.position[i] += size * Vec2(u, v);
+  }
+}
+}  // namespace
+
 void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress) {
   const LoadingSettings& l = scene.loading;
   const double dt = world.dt();
   const std::uint64_t per_cycle = std::max<std::uint64_t>(1, steps_for(2 * l.period, dt));
   const auto every = static_cast<std::uint64_t>(scene.output.every);
+  if (l.perturbation > 0) perturb_positions(world.particles(), l.perturbation * length_scale(scene, world.particles()),
+                                            l.perturbation_seed);
   const StrainReference ref = make_strain_reference(world, 10.0 * length_scale(scene, world.particles()));
   Walls& W = world.walls();
   W.hold_all(false);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "packing/sample.hpp"
 #include "world/phase_timer.hpp"
 
@@ -33,6 +35,7 @@ World::World(Particles particles, std::optional<Walls> walls, const ContactSetti
   integrator_.resize(Block::translation, 2 * n);
   integrator_.resize(Block::rotation, n);
   integrator_.resize(Block::walls, kWallCount);
+  k_n_ = contact.k_n;
   translation_acceleration_.assign(2 * n, 0.0);
   rotation_acceleration_.assign(n, 0.0);
   contacts_.resize_walls(n, walls_ ? kWallCount : 0);
@@ -134,6 +137,44 @@ void World::step() {
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
+  check_stability();
+}
+
+// An unstable step blows up geometrically: long before anything is NaN, some
+// particle moves a sizeable part of itself in one step, which no stable DEM
+// run does (contact forces act over overlaps ≪ the size, resolved by tens of
+// steps). So: every coordinate finite, and |v| Δt < 0.1 of the bounding
+// radius for every particle. O(N), no allocation.
+void World::check_stability() const {
+  const Particles& P = particles_;
+  const double dt = integrator_.dt();
+  std::size_t worst = P.size();
+  double worst_ratio = 0.1;
+  bool finite = true;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const double ratio = P.velocity[i].norm() * dt / P.bounding_radius(i);
+    const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) && std::isfinite(P.angle[i]) &&
+                    std::isfinite(P.angular_velocity[i]) && std::isfinite(ratio);
+    if (!ok) {
+      worst = i, finite = false;
+      break;
+    }
+    if (ratio > worst_ratio) worst = i, worst_ratio = ratio;
+  }
+  if (walls_)
+    for (int w = 0; w < kWallCount; ++w) finite = finite && std::isfinite(walls_->position[w]) && std::isfinite(walls_->velocity[w]);
+  if (finite && worst == P.size()) return;
+  const double stable = 0.1 * std::sqrt(P.min_mass() / k_n_);
+  const std::string what =
+      worst == P.size() ? std::string("a wall's position or velocity is not finite")
+      : !finite         ? fmt::format("particle {}'s state is not finite", worst)
+                        : fmt::format("particle {} moved {:.3g} of its bounding radius in one step (|v| = {:.3g} m/s)",
+                                      worst, worst_ratio, P.velocity[worst].norm());
+  throw InstabilityError(fmt::format(
+      "numerically unstable at step {} (t = {:.6g} s): {}. The time step {:.3g} s is too large for k_n = {:.3g} N/m "
+      "and these masses; estimated stable time step 0.1·√(m_min/k_n) = {:.3g} s (`sprat bench stability` measures "
+      "each scheme's limit)",
+      steps_, time_, what, dt, k_n_, stable));
 }
 
 void World::predict() {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 
 #include "contact_models/registry.hpp"
 #include "integrators/integrator.hpp"
@@ -17,6 +18,14 @@
 #include "system/walls.hpp"
 
 namespace sprat {
+
+// A run that went numerically unstable (World::step detected it): the
+// message names the step, the particle and an estimated stable Δt. Apps
+// exit with code 3, keeping the results written so far.
+class InstabilityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // Energy flows accumulated since t = 0 (J), the input of the energy ledger.
 struct EnergyAccumulators {
@@ -75,6 +84,7 @@ class World {
  private:
   void predict();
   void update_neighbours();
+  void check_stability() const;
   // Adaptive schemes (world/adaptive_step.cpp): one event interval.
   void advance_adaptive(CvodeIntegrator& solver);
   void pack_state(std::vector<double>& y, std::vector<double>& scale) const;
@@ -109,6 +119,7 @@ class World {
   bool initialised_ = false;
   double time_ = 0;
   std::uint64_t steps_ = 0;
+  double k_n_ = 0;  // for the stable-Δt estimate of an InstabilityError
   PhaseTimes times_;
   EnergyAccumulators ledger_;
 
