@@ -89,6 +89,17 @@ struct CvodeIntegrator::Solver {
   }
 };
 
+namespace {
+// Counters of one solver added to running totals (CVodeReInit and a new
+// solver start the solver's own counters from zero).
+void add_counts(CvodeStatistics& total, const CvodeStatistics& s) {
+  total.steps += s.steps;
+  total.rhs_evaluations += s.rhs_evaluations;
+  total.error_test_failures += s.error_test_failures;
+  total.nonlinear_failures += s.nonlinear_failures;
+}
+}  // namespace
+
 CvodeIntegrator::CvodeIntegrator(CvodeSettings s) : settings_(s) {
   if (!(s.interval > 0.0)) throw std::invalid_argument("CVODE: the event interval (dt) must be > 0");
   if (!(s.rtol > 0.0) || !(s.atol > 0.0)) throw std::invalid_argument("CVODE: rtol and atol must be > 0");
@@ -113,13 +124,7 @@ bool CvodeIntegrator::started() const { return solver_ != nullptr; }
 void CvodeIntegrator::restart(double t0, std::span<const double> y0, std::span<const double> scale) {
   if (scale.size() != y0.size()) throw std::invalid_argument("CVODE: state and scale sizes differ");
   if (!solver_ || solver_->size != y0.size()) {
-    if (solver_) {
-      const CvodeStatistics s = solver_->statistics();
-      totals_.steps += s.steps;
-      totals_.rhs_evaluations += s.rhs_evaluations;
-      totals_.error_test_failures += s.error_test_failures;
-      totals_.nonlinear_failures += s.nonlinear_failures;
-    }
+    if (solver_) add_counts(totals_, solver_->statistics());
     solver_.reset();  // free the old one first: one context at a time
     solver_ = std::make_unique<Solver>(settings_, y0.size());
   }
@@ -129,11 +134,7 @@ void CvodeIntegrator::restart(double t0, std::span<const double> y0, std::span<c
   for (std::size_t k = 0; k < scale.size(); ++k) tol[k] = settings_.atol * scale[k];
   // CVodeReInit keeps the options and solvers, and resets the statistics:
   // fold them into the totals first.
-  const CvodeStatistics before = s.statistics();
-  totals_.steps += before.steps;
-  totals_.rhs_evaluations += before.rhs_evaluations;
-  totals_.error_test_failures += before.error_test_failures;
-  totals_.nonlinear_failures += before.nonlinear_failures;
+  add_counts(totals_, s.statistics());
   Solver::check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
   Solver::check(CVodeSVtolerances(s.memory, settings_.rtol, s.abstol), "CVodeSVtolerances");
   ++totals_.restarts;
@@ -156,10 +157,7 @@ CvodeStatistics CvodeIntegrator::statistics() const {
   CvodeStatistics s = totals_;
   if (solver_) {
     const CvodeStatistics now = solver_->statistics();
-    s.steps += now.steps;
-    s.rhs_evaluations += now.rhs_evaluations;
-    s.error_test_failures += now.error_test_failures;
-    s.nonlinear_failures += now.nonlinear_failures;
+    add_counts(s, now);
     s.last_order = now.last_order;
     s.last_step = now.last_step;
   }
