@@ -133,6 +133,15 @@ inline int side_of_q_vertex(int raw, const Vec2& p1, const Vec2& p2, const Vec2&
   return p2.x() > p1.x() ? 1 : -1;
 }
 
+// Index of the vertex of P farthest along d (the first of equals).
+int support(std::span<const Vec2> P, const Vec2& d) {
+  int best = 0;
+  double best_dot = P[0].dot(d);
+  for (int k = 1; k < static_cast<int>(P.size()); ++k)
+    if (const double v = P[static_cast<std::size_t>(k)].dot(d); v > best_dot) best = k, best_dot = v;
+  return best;
+}
+
 Vec2 vertex_mean(std::span<const Vec2> P) {
   Vec2 sum = Vec2::Zero();
   for (const Vec2& p : P) sum += p;
@@ -382,6 +391,31 @@ bool apart(const Box& a, const Box& b) {
   return a.hi.x() <= b.lo.x() || b.hi.x() <= a.lo.x() || a.hi.y() <= b.lo.y() || b.hi.y() <= a.lo.y();
 }
 
+// A cheap separating-axis test before the chase: the edges at each polygon's
+// support vertex towards the other are the likeliest separating lines. True
+// only when all of the other polygon lies beyond one of them by more than
+// round-off (1e-12 of the size): then the interiors are disjoint for sure. In
+// a dense packing most candidate pairs whose bounding circles overlap do not
+// touch, and the chase needs its full 2(n + m) advances to find that out.
+bool facing_edges_separate(std::span<const Vec2> P, std::span<const Vec2> Q, double size) {
+  const Vec2 d = vertex_mean(Q) - vertex_mean(P);
+  auto beyond = [size](std::span<const Vec2> A, std::span<const Vec2> B, const Vec2& dir) {
+    const int n = static_cast<int>(A.size());
+    const int s = support(A, dir);
+    for (const int head : {s, s + 1 == n ? 0 : s + 1}) {
+      const Vec2& p1 = A[static_cast<std::size_t>(head == 0 ? n - 1 : head - 1)];
+      const Vec2& p2 = A[static_cast<std::size_t>(head)];
+      const Vec2 normal(p2.y() - p1.y(), p1.x() - p2.x());  // outward for a CCW polygon
+      const double limit = normal.dot(p1) + 1e-12 * size * normal.norm();
+      bool all_beyond = true;
+      for (const Vec2& q : B) all_beyond = all_beyond && normal.dot(q) > limit;
+      if (all_beyond) return true;
+    }
+    return false;
+  };
+  return beyond(P, Q, d) || beyond(Q, P, Vec2(-d));
+}
+
 // The size the accuracy is measured against: the smaller polygon's.
 double common_size(std::span<const Vec2> P, std::span<const Vec2> Q) {
   return std::min(box_of(P).extent(), box_of(Q).extent());
@@ -439,7 +473,13 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
   enum class Inside : std::uint8_t { kUnknown, kP, kQ };
   Inside inside = Inside::kUnknown;
   Trace trace;
-  int a = 0, b = 0;                    // heads of the current edges
+  // Start at the edges that face each other (the heads are each polygon's
+  // support vertex towards the other's centre): the algorithm is correct from
+  // any pair of edges, and from these the first crossing is a step or two
+  // away instead of up to 2(n + m) advances (measured: the chase was half of
+  // a dense law-A step from edges 0, 0).
+  const Vec2 towards_q = vertex_mean(Q) - p_centre;
+  int a = support(P, towards_q), b = support(Q, Vec2(-towards_q));  // heads of the current edges
   int a_advances = 0, b_advances = 0;  // since the first crossing
   int first_a = -1, first_b = -1;
   int crossing_events = 0;
@@ -585,7 +625,7 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
   Overlap out;
   if (!sizes_supported(P.size(), Q.size())) return out;
   const Box p_box = box_of(P), q_box = box_of(Q);
-  if (apart(p_box, q_box)) return out;
+  if (apart(p_box, q_box) || facing_edges_separate(P, Q, std::max(p_box.extent(), q_box.extent()))) return out;
   if (!chase(P, Q, std::min(p_box.extent(), q_box.extent()), out)) out = detail::intersect_convex_clip(P, Q);
   return out;
 }
