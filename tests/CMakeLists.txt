@@ -29,4 +29,6 @@ add_dependencies(test_experiment sprat)
 target_compile_definitions(test_experiment PRIVATE SPRAT_BINARY="$<TARGET_FILE:sprat>"
                            SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 sprat_test(test_cvode)
+sprat_test(test_threads)
+target_link_libraries(test_threads PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(test_cvode PRIVATE SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

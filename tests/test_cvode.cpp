@@ -219,8 +219,12 @@ const Scene& prepared_small_sample() {
   return prepared;
 }
 
-CycleRun one_cycle(const std::string& scheme, double dt, double rtol) {
+CycleRun one_cycle(const std::string& scheme, double dt, double rtol, std::uint64_t perturbation_seed = 0) {
   Scene s = prepared_small_sample();
+  if (perturbation_seed) {
+    s.loading.perturbation = 1e-12;
+    s.loading.perturbation_seed = perturbation_seed;
+  }
   s.integrator.scheme = scheme;
   s.integrator.dt = dt;
   s.integrator.rtol = rtol;
@@ -244,32 +248,44 @@ CycleRun one_cycle(const std::string& scheme, double dt, double rtol) {
 
 }  // namespace
 
-// γ after the cycle, run at Δt (rtol for CVODE) and at Δt/2 (rtol/10); the
-// difference is each scheme's error estimate E (all converge at first order
-// here: the Coulomb cap and contact onsets act once per step or interval).
-// Measured (γ at Δt, at Δt/2, E; seconds for the two runs):
-//   gear5        6.080321e-3  6.085865e-3  5.5e-6   0.14 / 0.36
-//   gear4        6.080323e-3  6.085865e-3  5.5e-6   0.14 / 0.34
-//   verlet       6.080537e-3  6.085862e-3  5.3e-6   0.20 / 0.50
-//   cvode_adams  6.090078e-3  6.091147e-3  1.1e-6   2.8 / 5.8   (rtol 1e-6; 16k steps, 26k f per 4,000 intervals)
-//   cvode_bdf    6.089873e-3  6.090871e-3  1.0e-6   4.1 / 13.8
-// Asserted: for every pair of schemes, |γ_a − γ_b| at Δt/2 ≤ E_a + E_b.
+// γ after the cycle at Δt, Δt/2 and Δt/4 (CVODE: the event interval, with
+// rtol, rtol/10, rtol/100). Each scheme's error estimate at Δt/4 is
+// Richardson's with its observed order p = log2(|γ1 − γ2| / |γ2 − γ4|):
+// E = |γ2 − γ4| / (2^p − 1). Asserted: every scheme converges (the
+// differences shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤ E_a + E_b.
+// Why three resolutions: with only Δt and Δt/2 (E = |γ1 − γ2|, i.e. p = 1
+// assumed) the test passed on one prepared packing and failed on another
+// that differed only by the round-off of its preparation (deposition is
+// chaotic): CVODE's error at its Δt/2 was larger than |γ1 − γ2| (its
+// interval-end contact rules converge more slowly than first order here).
+// Measured (γ at Δt, Δt/2, Δt/4; observed order; E):
+//   gear5        6.080493e-3 6.084080e-3 6.087068e-3  0.26  1.5e-5
+//   gear4        6.080494e-3 6.084080e-3 6.087068e-3  0.26  1.5e-5
+//   verlet       6.080086e-3 6.084259e-3 6.086929e-3  0.64  4.7e-6
+//   cvode_adams  6.090119e-3 6.091095e-3 6.091473e-3  1.37  2.4e-7  (1.3 / 2.8 / 7.2 s)
+//   cvode_bdf    6.089646e-3 6.090822e-3 6.091325e-3  1.23  3.8e-7  (3.1 / 6.5 / 15.6 s)
+// The fixed-step schemes approach CVODE's value slowly (the Coulomb cap and
+// contact onsets act once per step): at Δt = 2.5 µs gear5's γ is 1.1e-5
+// (0.18 %) below CVODE's converged 6.0915e-3, cvode_adams's 1.4e-6.
 TEST(CvodeCycle, EverySchemeGivesTheSameGammaWithinItsErrorEstimate) {
   struct Case {
     std::string scheme;
     double rtol;
-    double gamma = 0, error = 0;
+    double gamma = 0, error = 0, order = 0;
   };
   std::vector<Case> cases = {{"gear5", 0}, {"gear4", 0}, {"verlet", 0}, {"cvode_adams", 1e-6}, {"cvode_bdf", 1e-6}};
   const double dt = 2.5e-6;
   for (Case& c : cases) {
-    const CycleRun coarse = one_cycle(c.scheme, dt, c.rtol);
-    const CycleRun fine = one_cycle(c.scheme, dt / 2, c.rtol / 10);
-    c.gamma = fine.gamma;
-    c.error = std::abs(fine.gamma - coarse.gamma);
-    std::printf("%-12s γ %.9e (Δt/2: %.9e, E %.2e)  Φ %.9f  %.2f s / %.2f s\n", c.scheme.c_str(), coarse.gamma,
-                fine.gamma, c.error, coarse.phi, coarse.seconds, fine.seconds);
-    EXPECT_TRUE(std::isfinite(fine.gamma) && fine.gamma != 0) << c.scheme;
+    const CycleRun r1 = one_cycle(c.scheme, dt, c.rtol);
+    const CycleRun r2 = one_cycle(c.scheme, dt / 2, c.rtol / 10);
+    const CycleRun r4 = one_cycle(c.scheme, dt / 4, c.rtol / 100);
+    const double d12 = std::abs(r1.gamma - r2.gamma), d24 = std::abs(r2.gamma - r4.gamma);
+    c.order = std::log2(d12 / d24);
+    c.gamma = r4.gamma;
+    c.error = d24 / (std::pow(2.0, c.order) - 1);
+    std::printf("%-12s γ %.9e %.9e %.9e  observed order %.2f  E %.2e  (%.2f s / %.2f s / %.2f s)\n", c.scheme.c_str(),
+                r1.gamma, r2.gamma, r4.gamma, c.order, c.error, r1.seconds, r2.seconds, r4.seconds);
+    EXPECT_LT(d24, d12) << c.scheme << " does not converge";
   }
   for (std::size_t a = 0; a < cases.size(); ++a)
     for (std::size_t b = a + 1; b < cases.size(); ++b)

@@ -208,23 +208,54 @@ WallBody World::wall_body(int w) const {
   return {Walls::inward_normal(w), W.offset(w), W.velocity[w] * axis, W.displacement(w) * axis, m};
 }
 
+namespace {
+constexpr std::ptrdiff_t kParallelPairs = 4096;
+}  // namespace
+
+// Pairs are independent: each is evaluated into its own slot of
+// `pair_result_` (in parallel with OpenMP), then the slots are added to the
+// particles in pair order, one thread. The sums therefore have the same
+// order, hence the same bits, whatever the thread count.
 template <class Law>
 void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
   Particles& P = particles_;
-  for (PairContact& c : contacts_.pairs()) {
+  const auto pairs = contacts_.pairs();
+  const auto count = static_cast<std::ptrdiff_t>(pairs.size());
+  pair_result_.resize(pairs.size());
+  // Threads only pay on large tables: a parallel region per step costs more
+  // than a few hundred pairs of narrow phase (measured at 100 grains, ~300
+  // pairs: 13,300 steps/s on one thread, 1,600 on two with the cores shared).
+#pragma omp parallel for schedule(static) if (count >= kParallelPairs)
+  for (std::ptrdiff_t p = 0; p < count; ++p) {
+    PairContact& c = pairs[static_cast<std::size_t>(p)];
+    PairResult& r = pair_result_[static_cast<std::size_t>(p)];
+    r = PairResult{};
     // Bounding circles apart: no narrow phase needed.
     const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
     if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
       if (c.state.touching || c.state.springs) c.state.release();
       continue;
     }
-    const std::uint32_t i = c.i, j = c.j;
-    law.interact(body(i), body(j), c.state, dt, flows, [&](const Vec2& point, const Vec2& f) {
-      P.force[j] += f;
-      P.force[i] -= f;
-      P.torque[j] += cross(Vec2(point - P.position[j]), f);
-      P.torque[i] -= cross(Vec2(point - P.position[i]), f);
+    const Vec2 xi = P.position[c.i], xj = P.position[c.j];
+    r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
+      r.force_j += f;
+      r.torque_j += cross(Vec2(point - xj), f);
+      r.torque_i -= cross(Vec2(point - xi), f);
     });
+  }
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const PairResult& r = pair_result_[p];
+    if (!r.active) continue;
+    const std::uint32_t i = pairs[p].i, j = pairs[p].j;
+    P.force[j] += r.force_j;
+    P.force[i] -= r.force_j;
+    P.torque[j] += r.torque_j;
+    P.torque[i] += r.torque_i;
+    flows.normal_work += r.flows.normal_work;
+    flows.damping += r.flows.damping;
+    flows.sliding += r.flows.sliding;
+    flows.normal_energy += r.flows.normal_energy;
+    flows.tangential_energy += r.flows.tangential_energy;
   }
 }
 

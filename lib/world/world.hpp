@@ -113,6 +113,14 @@ class World {
   std::vector<double> translation_acceleration_, rotation_acceleration_;
   VerletList verlet_;
   std::vector<ParticlePair> candidates_;
+  // One pair's contribution to the forces of a step (see pair_forces).
+  struct PairResult {
+    Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
+    double torque_i = 0, torque_j = 0;
+    EnergyFlows flows;
+    bool active = false;  // touched (otherwise all of it is zero)
+  };
+  std::vector<PairResult> pair_result_;
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
   std::array<double, 4> held_wall_position_{};
