@@ -1,6 +1,7 @@
 #include "bench.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "bench/accuracy.hpp"
 #include "bench/stability.hpp"
+#include "bench/throughput.hpp"
 #include "io/sample_file.hpp"
 #include "io/scene.hpp"
 
@@ -155,6 +157,81 @@ int bench_accuracy(const AccuracyOptions& o) {
     }
   }
   std::cout << "wrote " << path << " (plot: validation/plot_workprecision.py " << path << ")\n";
+  return 0;
+}
+
+CLI::App* add_bench_throughput(CLI::App& bench, ThroughputOptions& o) {
+  auto* c = bench.add_subcommand("throughput", "law-B particle-steps/s on a dense packing equivalent to the LAMMPS "
+                                               "body/rounded/polygon peer's (contacts per particle, phase split)");
+  c->add_option("--particles", o.particles, "number of particles; repeat for several packings (default 400)")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{100000000}));
+  c->add_option("--steps", o.steps, "timed steps (default 2000)")->check(CLI::PositiveNumber);
+  c->add_option("--warmup", o.warmup, "untimed steps before them (default 200)")->check(CLI::NonNegativeNumber);
+  c->add_option("--scheme", o.scheme, "integrator of the timed steps (default verlet, as LAMMPS' fix nve/body)")
+      ->check(CLI::IsMember({"verlet", "gear4", "gear5"}));
+  c->add_option("--seed", o.seed, "seed of the shapes and the grid (default 1)");
+  c->add_option("--cache", o.cache,
+                "folder of the prepared packings (default $TMPDIR/sprat-throughput or /tmp/sprat-throughput; "
+                "\"none\": prepare every time)");
+  c->add_flag("--json", o.json, "print one JSON object per packing");
+  return c;
+}
+
+int bench_throughput(const ThroughputOptions& o) {
+  std::string cache = o.cache;
+  if (cache.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    cache = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
+  }
+  if (cache == "none") cache.clear();
+  if (!o.json)
+    std::cout << fmt::format("# law B (spheropolygon, tangential none, viscous damping), {}, walls held, 1 thread; "
+                             "the LAMMPS peer's packing (lib/bench/throughput.hpp)\n",
+                             o.scheme)
+              << fmt::format("{:<6} {:>6} {:>9} {:>8} {:>12} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}  {}\n", "N",
+                             "steps", "dt", "seconds", "psteps_per_s", "z", "frac", "pts/c", "phi", "phi_in", "p",
+                             "builds",
+                             "predict/neighbours/forces/correct %");
+  for (std::size_t n : o.particles) {
+    ThroughputSettings s;
+    s.particles = n;
+    s.steps = o.steps;
+    s.warmup = o.warmup;
+    s.scheme = o.scheme;
+    s.seed = o.seed;
+    s.cache_dir = cache;
+    const ThroughputResult r = run_throughput(s);
+    std::cerr << (r.prepare_seconds > 0 ? fmt::format("# N={}: packing prepared in {:.1f} s (untimed){}\n", n,
+                                                      r.prepare_seconds,
+                                                      r.packing.empty() ? "" : ", cached in " + r.packing)
+                                        : fmt::format("# N={}: packing from {}\n", n, r.packing));
+    const PhaseTimes& t = r.phases;
+    const double other = std::max(0.0, r.seconds - t.total());
+    if (o.json) {
+      std::cout << fmt::format(
+          "{{\"law\": \"spheropolygon\", \"scheme\": \"{}\", \"n\": {}, \"threads\": 1, \"steps\": {}, \"warmup\": {}, "
+          "\"dt\": {}, \"contact_time\": {}, \"gamma_n\": {}, \"gamma_t\": {}, \"seconds\": {}, \"cpu_seconds\": {}, "
+          "\"particle_steps_per_s\": {}, \"contacts_per_particle\": {}, \"contacts_per_particle_start\": {}, "
+          "\"fraction_with_contact\": {}, \"points_per_contact\": {}, \"wall_contacts_per_particle\": {}, "
+          "\"candidates_per_particle\": {}, \"phi\": {}, \"phi_interior\": {}, \"pressure\": {}, \"kinetic_energy\": {}, "
+          "\"neighbour_builds\": {}, \"phases\": {{\"predict\": {}, \"neighbours\": {}, \"forces\": {}, "
+          "\"correct\": {}, \"other\": {}}}, \"prepare_seconds\": {}, \"packing\": \"{}\"}}\n",
+          r.scheme, r.particles, r.steps, s.warmup, r.dt, r.contact_time, r.gamma_n, r.gamma_t, r.seconds,
+          r.cpu_seconds, r.particle_steps_per_second, r.contacts_per_particle, r.contacts_per_particle_start,
+          r.fraction_with_contact, r.points_per_contact, r.wall_contacts_per_particle, r.candidates_per_particle,
+          r.phi, r.phi_interior, r.pressure, r.kinetic_energy, r.neighbour_builds, t.predict, t.neighbours, t.forces, t.correct,
+          other, r.prepare_seconds, r.packing);
+    } else {
+      const double pc = r.seconds > 0 ? 100.0 / r.seconds : 0.0;
+      std::cout << fmt::format(
+          "{:<6} {:>6} {:>9.3e} {:>8.3f} {:>12.4g} {:>6.3f} {:>6.3f} {:>6.2f} {:>6.3f} {:>6.3f} {:>6.3g} {:>6}  "
+          "{:.1f}/{:.1f}/{:.1f}/{:.1f} (other {:.1f}), cpu {:.0f} %\n",
+          r.particles, r.steps, r.dt, r.seconds, r.particle_steps_per_second, r.contacts_per_particle,
+          r.fraction_with_contact, r.points_per_contact, r.phi, r.phi_interior, r.pressure, r.neighbour_builds, pc * t.predict,
+          pc * t.neighbours, pc * t.forces, pc * t.correct, pc * other, pc * r.cpu_seconds);
+    }
+    std::cout << std::flush;
+  }
   return 0;
 }
 

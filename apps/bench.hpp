@@ -7,6 +7,10 @@
 //     work–precision: wall time against error per scheme and Δt / rtol
 //     (lib/bench/accuracy.hpp); writes DIR/workprecision.csv, prints the
 //     Pareto front of each problem.
+//   sprat bench throughput [--particles N]... [--steps K] [--json]
+//     law-B particle-steps/s on the dense packing of the LAMMPS peer
+//     (lib/bench/throughput.hpp), with contacts per particle and the phase split.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,5 +40,17 @@ struct AccuracyOptions {
 };
 CLI::App* add_bench_accuracy(CLI::App& bench, AccuracyOptions& o);
 int bench_accuracy(const AccuracyOptions& o);
+
+struct ThroughputOptions {
+  std::vector<std::size_t> particles = {400};
+  int steps = 2000;
+  int warmup = 200;
+  std::string scheme = "verlet";
+  std::uint64_t seed = 1;
+  std::string cache;  // empty: $TMPDIR/sprat-throughput (or /tmp/...); "none": no cache
+  bool json = false;
+};
+CLI::App* add_bench_throughput(CLI::App& bench, ThroughputOptions& o);
+int bench_throughput(const ThroughputOptions& o);
 
 }  // namespace sprat::app

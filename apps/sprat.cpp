@@ -50,6 +50,8 @@ int main(int argc, char** argv) {
   auto* bench_stability = sprat::app::add_bench_stability(*bench, bench_opt);
   sprat::app::AccuracyOptions accuracy_opt;
   auto* bench_accuracy = sprat::app::add_bench_accuracy(*bench, accuracy_opt);
+  sprat::app::ThroughputOptions throughput_opt;
+  auto* bench_throughput = sprat::app::add_bench_throughput(*bench, throughput_opt);
 
   CLI11_PARSE(app, argc, argv);
   opt.progress = isatty(STDERR_FILENO) && !opt.quiet;
@@ -58,6 +60,8 @@ int main(int argc, char** argv) {
   if (compare->parsed()) return sprat::app::run_guarded([&] { return sprat::app::compare(opt); });
   if (bench_stability->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_stability(bench_opt); });
   if (bench_accuracy->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_accuracy(accuracy_opt); });
+  if (bench_throughput->parsed())
+    return sprat::app::run_guarded([&] { return sprat::app::bench_throughput(throughput_opt); });
   if (collide->parsed()) return sprat::app::run_guarded([&] { return sprat::app::collide(opt); });
   return sprat::app::run_guarded([&] { return sprat::app::ratchet(opt); });
 }

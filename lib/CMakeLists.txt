@@ -33,6 +33,7 @@ add_library(sprat_lib STATIC
   io/sample_file.cpp
   bench/stability.cpp
   bench/accuracy.cpp
+  bench/throughput.cpp
 )
 target_link_libraries(sprat_lib
   PUBLIC sprat_core sprat_contact_models
