@@ -149,18 +149,21 @@ void World::check_stability() const {
   const Particles& P = particles_;
   const double dt = integrator_.dt();
   std::size_t worst = P.size();
-  double worst_ratio = 0.1;
+  double worst_ratio2 = 0.01;  // (|v| Δt / R)², no root or division in the loop
   bool finite = true;
+  const double dt2 = dt * dt;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const double ratio = P.velocity[i].norm() * dt / P.bounding_radius(i);
+    const double r = P.bounding_radius(i);
+    const double moved2 = P.velocity[i].squaredNorm() * dt2;
     const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) && std::isfinite(P.angle[i]) &&
-                    std::isfinite(P.angular_velocity[i]) && std::isfinite(ratio);
+                    std::isfinite(P.angular_velocity[i]) && std::isfinite(moved2);
     if (!ok) {
       worst = i, finite = false;
       break;
     }
-    if (ratio > worst_ratio) worst = i, worst_ratio = ratio;
+    if (moved2 > worst_ratio2 * r * r) worst = i, worst_ratio2 = moved2 / (r * r);
   }
+  const double worst_ratio = std::sqrt(worst_ratio2);
   if (walls_)
     for (int w = 0; w < kWallCount; ++w) finite = finite && std::isfinite(walls_->position[w]) && std::isfinite(walls_->velocity[w]);
   if (finite && worst == P.size()) return;
