@@ -11,6 +11,11 @@ endif()
 option(SPRAT_WERROR "Treat warnings as errors" OFF)
 option(SPRAT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPRAT_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(SPRAT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (UB halts)" OFF)
+option(SPRAT_FUZZ "Build the libFuzzer targets in tests/fuzz (Clang only)" OFF)
+
+# compile_commands.json for clang-tidy (scripts/tidy).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -28,10 +33,33 @@ if(SPRAT_WERROR)
   target_compile_options(sprat_warnings INTERFACE -Werror)
 endif()
 
+# Sanitizers apply to every target of this project (the libraries, the app,
+# the tests), not to the prebuilt dependencies. -fno-sanitize-recover makes
+# any UB report fatal, so a test cannot pass while UBSan complains;
+# float-cast-overflow (a double outside an integer's range converted to it)
+# is not part of GCC's "undefined" set.
+if(SPRAT_SANITIZE)
+  set(sprat_sanitize_flags -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                           -fno-omit-frame-pointer)
+  add_compile_options(${sprat_sanitize_flags})
+  add_link_options(${sprat_sanitize_flags})
+endif()
+# Fuzzing: coverage instrumentation for all sprat code; only the fuzz targets
+# link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+if(SPRAT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SPRAT_FUZZ needs Clang (libFuzzer); configure with CXX=clang++ (see scripts/fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(contact_models)
 add_subdirectory(apps)
 if(SPRAT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SPRAT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

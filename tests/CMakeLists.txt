@@ -11,6 +11,12 @@ endfunction()
 sprat_test(test_polygon)
 sprat_test(test_clipping)
 target_link_libraries(test_clipping PRIVATE CGAL::CGAL)
+# The exact reference (CGAL's Boolean operations) trips UBSan's vptr check in
+# CGAL's Arrangement_2 iterators, a known false positive (CGAL issues #7484,
+# #9140): that check is off for this test only.
+if(SPRAT_SANITIZE)
+  target_compile_options(test_clipping PRIVATE -fno-sanitize=vptr)
+endif()
 sprat_test(test_voronoi)
 sprat_test(test_gear)
 sprat_test(test_verlet)
@@ -24,6 +30,7 @@ sprat_test(test_energy)
 sprat_test(test_stability)
 sprat_test(test_stress)
 sprat_test(test_dependencies)
+sprat_test(test_bad_input)
 target_link_libraries(test_dependencies PRIVATE fcl SUNDIALS::cvode SUNDIALS::nvecserial)
 add_dependencies(test_experiment sprat)
 target_compile_definitions(test_experiment PRIVATE SPRAT_BINARY="$<TARGET_FILE:sprat>"

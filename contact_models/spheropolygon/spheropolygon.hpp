@@ -72,6 +72,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "contact_models/contact.hpp"
 
@@ -172,10 +173,17 @@ class SpheropolygonNormal {
     const Vec2 dv = x - v;  // from the vertex to its closest point
     const double d2 = dv.squaredNorm();
     if (d2 >= reach * reach) return false;
-    const double d = std::sqrt(d2);
+    double d = std::sqrt(d2);
     Vec2 u;  // unit, from V towards X
-    if (d > 0) {
+    if (d2 >= std::numeric_limits<double>::min()) {
       u = dv / d;
+    } else if (dv.x() != 0 || dv.y() != 0) {
+      // |dv| < ~1e-154: d² is subnormal or 0, and dv / √d² is not a unit
+      // vector (found by fuzzing). dv scaled by 2^600 (exact) normalises cleanly.
+      const Vec2 scaled = dv * 0x1p600;
+      const double length = scaled.norm();
+      u = scaled / length;
+      d = length * 0x1p-600;
     } else {
       const double al = away.norm();
       u = al > 0 ? Vec2(-away / al) : Vec2(1.0, 0.0);

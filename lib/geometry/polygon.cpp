@@ -1,5 +1,7 @@
 #include "geometry/polygon.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 
@@ -33,15 +35,33 @@ double polar_moment(std::span<const Vec2> v) {
   return j / 12.0;
 }
 
+void check_vertices(std::span<const Vec2> v) {
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k].x()) || !std::isfinite(v[k].y()))
+      throw GeometryError("vertex " + std::to_string(k) + " is not finite");
+    // Coordinates near the double range make any arithmetic on them overflow.
+    if (std::abs(v[k].x()) > kMaxCoordinate || std::abs(v[k].y()) > kMaxCoordinate)
+      throw GeometryError(fmt::format("vertex {} = ({}, {}) is out of range: coordinates must be within ±{} m", k,
+                                      v[k].x(), v[k].y(), kMaxCoordinate));
+  }
+}
+
+void check_mass_properties(double area, double polar_moment, const Vec2& origin, double bounding_radius,
+                           const char* shape) {
+  if (std::isfinite(area) && area > 0 && std::isfinite(polar_moment) && polar_moment > 0 && origin.allFinite() &&
+      std::isfinite(bounding_radius))
+    return;
+  throw GeometryError(fmt::format("{} is too large or too small for double precision (area {}, polar moment {})",
+                                  shape, area, polar_moment));
+}
+
 ConvexPolygon ConvexPolygon::from_world(std::span<const Vec2> w) {
   const std::size_t n = w.size();
   if (n < 3) throw GeometryError("a polygon needs at least 3 vertices, got " + std::to_string(n));
   if (n > kMaxPolygonVertices)
     throw GeometryError("a polygon may have at most " + std::to_string(kMaxPolygonVertices) + " vertices, got " +
                         std::to_string(n));
-  for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(w[k].x()) || !std::isfinite(w[k].y()))
-      throw GeometryError("vertex " + std::to_string(k) + " is not finite");
+  check_vertices(w);
   const double a = signed_area(w);
   if (!(a > 0)) {
     if (a < 0) throw GeometryError("vertices are clockwise; sprat expects counter-clockwise order");
@@ -72,13 +92,17 @@ ConvexPolygon ConvexPolygon::from_world(std::span<const Vec2> w) {
   ConvexPolygon p;
   p.origin_ = area_centroid(w);
   p.vertices_.reserve(n);
-  for (const Vec2& v : w) p.vertices_.push_back(v - p.origin_);
+  for (const Vec2& v : w) p.vertices_.emplace_back(v - p.origin_);
   p.area_ = signed_area(p.vertices_);
   p.polar_moment_ = sprat::polar_moment(p.vertices_);
   for (std::size_t k = 0; k < n; ++k) {
     p.perimeter_ += (p.vertices_[(k + 1) % n] - p.vertices_[k]).norm();
     p.bounding_radius_ = std::max(p.bounding_radius_, p.vertices_[k].norm());
   }
+  // Finite vertices can still be too large (the moment ∝ size⁴ overflows
+  // from ~1e77, the area from ~1e154) or too small (both underflow): the body
+  // would get an infinite or zero mass or inertia, and NaN forces.
+  check_mass_properties(p.area_, p.polar_moment_, p.origin_, p.bounding_radius_, "polygon");
   return p;
 }
 

@@ -24,6 +24,18 @@ Vec2 area_centroid(std::span<const Vec2> v);
 // density to get the moment of inertia).
 double polar_moment(std::span<const Vec2> v);
 
+// Largest |coordinate| (and sweep radius) accepted, m: far beyond any grain,
+// and small enough that squares and products of coordinates (squared
+// distances, areas, k_n δ²) cannot overflow in the contact kernels.
+inline constexpr double kMaxCoordinate = 1e100;
+// Throws GeometryError unless every coordinate is finite and within ±kMaxCoordinate.
+void check_vertices(std::span<const Vec2> v);
+// Throws GeometryError naming `shape` unless area and polar moment are finite
+// and > 0 and origin and bounding radius finite (coordinates whose mass
+// properties overflow or underflow double precision).
+void check_mass_properties(double area, double polar_moment, const Vec2& origin, double bounding_radius,
+                           const char* shape);
+
 // The clipping kernel works in fixed-size buffers of n + m ≤ 64 vertices.
 inline constexpr std::size_t kMaxPolygonVertices = 32;
 
@@ -31,7 +43,8 @@ class ConvexPolygon {
  public:
   // Takes world-frame vertices, validates them (≥ 3 finite vertices,
   // counter-clockwise, convex, area > 0) and stores them relative to the
-  // centroid. Throws GeometryError with the reason.
+  // centroid. Throws GeometryError with the reason (also for coordinates
+  // beyond ±kMaxCoordinate, or mass properties that overflow or underflow).
   static ConvexPolygon from_world(std::span<const Vec2> world_vertices);
 
   std::span<const Vec2> vertices() const { return vertices_; }

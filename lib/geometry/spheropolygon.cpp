@@ -1,5 +1,7 @@
 #include "geometry/spheropolygon.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -41,18 +43,13 @@ void add_band(Moments& m, const Vec2& p, const Vec2& q, const Vec2& n, double r)
   m.add(a, 0.5 * (p + q) + 0.5 * r * n, a * (l * l + r * r) / 12);
 }
 
-void check_finite(std::span<const Vec2> w) {
-  for (std::size_t k = 0; k < w.size(); ++k)
-    if (!std::isfinite(w[k].x()) || !std::isfinite(w[k].y()))
-      throw GeometryError("vertex " + std::to_string(k) + " is not finite");
-}
-
 }  // namespace
 
 Spheropolygon Spheropolygon::from_world(std::span<const Vec2> w, double r) {
   const std::size_t n = w.size();
   if (n == 0) throw GeometryError("a spheropolygon needs at least 1 vertex, got 0");
-  if (!std::isfinite(r) || r < 0) throw GeometryError("sweep radius must be finite and ≥ 0, got " + std::to_string(r));
+  if (!std::isfinite(r) || r < 0) throw GeometryError(fmt::format("sweep radius must be finite and ≥ 0, got {}", r));
+  if (r > kMaxCoordinate) throw GeometryError(fmt::format("sweep radius {} is out of range (≤ {} m)", r, kMaxCoordinate));
   if (n < 3 && !(r > 0))
     throw GeometryError(std::string(n == 1 ? "a disk (1 vertex)" : "a stadium (2 vertices)") +
                         " needs a sweep radius > 0");
@@ -68,9 +65,9 @@ Spheropolygon Spheropolygon::from_world(std::span<const Vec2> w, double r) {
     core.assign(p.vertices().begin(), p.vertices().end());
     m.add(p.area(), Vec2::Zero(), p.polar_moment());
   } else {
-    check_finite(w);
+    check_vertices(w);
     ref = n == 1 ? w[0] : Vec2(0.5 * (w[0] + w[1]));
-    for (const Vec2& v : w) core.push_back(v - ref);
+    for (const Vec2& v : w) core.emplace_back(v - ref);
     if (n == 2) {
       const double scale = std::max({std::abs(w[0].x()), std::abs(w[0].y()), std::abs(w[1].x()), std::abs(w[1].y()), r});
       if ((w[1] - w[0]).norm() <= 1e-14 * scale) throw GeometryError("vertices 0 and 1 coincide");
@@ -125,10 +122,12 @@ Spheropolygon Spheropolygon::from_world(std::span<const Vec2> w, double r) {
   s.vertices_.reserve(n);
   double reach = 0;
   for (const Vec2& v : core) {
-    s.vertices_.push_back(v - c);
+    s.vertices_.emplace_back(v - c);
     reach = std::max(reach, s.vertices_.back().norm());
   }
   s.bounding_radius_ = reach + r;
+  // A huge radius or core overflows the swept area or moment, a tiny one underflows them.
+  check_mass_properties(s.area_, s.polar_moment_, s.origin_, s.bounding_radius_, "spheropolygon");
   return s;
 }
 

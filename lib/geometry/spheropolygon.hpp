@@ -38,9 +38,11 @@ namespace sprat {
 
 class Spheropolygon {
  public:
-  // Takes world-frame core vertices and the sweep radius; validates them and
-  // stores the core relative to the swept centroid. Throws GeometryError.
-  static Spheropolygon from_world(std::span<const Vec2> core_world_vertices, double radius);
+  // Takes the world-frame core vertices w and the sweep radius r; validates
+  // them and stores the core relative to the swept centroid. Throws
+  // GeometryError (also for coordinates or r beyond ±kMaxCoordinate, or mass
+  // properties that overflow or underflow).
+  static Spheropolygon from_world(std::span<const Vec2> w, double r);
 
   // Core vertices relative to the swept centroid (CCW for ≥ 3 vertices).
   std::span<const Vec2> vertices() const { return vertices_; }

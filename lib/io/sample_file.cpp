@@ -18,7 +18,7 @@ Scene snapshot_scene(const Scene& base, const World& world) {
   for (std::size_t i = 0; i < P.size(); ++i) {
     ParticleSpec spec;
     const double c = std::cos(P.angle[i]), sn = std::sin(P.angle[i]);
-    for (const Vec2& v : P.body_vertices(i)) spec.vertices.push_back(P.position[i] + rotate(v, c, sn));
+    for (const Vec2& v : P.body_vertices(i)) spec.vertices.emplace_back(P.position[i] + rotate(v, c, sn));
     spec.radius = P.sweep_radius(i);  // spheropolygons (law B) keep their sweep
     spec.velocity = P.velocity[i];
     spec.angular_velocity = P.angular_velocity[i];

@@ -444,7 +444,9 @@ Scene parse_scene(const std::string& text, const std::string& source_name) {
       Entry{"output", false},      Entry{"compare", false},    Entry{"contact_spring", true},
   };
   for (auto&& [k, v] : root) {
-    auto it = std::find_if(kTop.begin(), kTop.end(), [&](const Entry& e) { return e.name == k.str(); });
+    // k named through a reference: Clang < 16 cannot capture a structured binding.
+    const auto& key = k;
+    auto it = std::find_if(kTop.begin(), kTop.end(), [&](const Entry& e) { return e.name == key.str(); });
     if (it != kTop.end()) continue;
     std::string expected;
     for (const Entry& e : kTop)

@@ -27,14 +27,24 @@ void VerletList::build(const Particles& p, std::vector<ParticlePair>& pairs) {
 
   Vec2 lo = p.position[0], hi = p.position[0];
   for (const Vec2& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
-  const double cell = 2 * p.max_bounding_radius() + skin_;
-  const auto nx = static_cast<std::int64_t>(std::min(4096.0, std::floor((hi.x() - lo.x()) / cell) + 1));
-  const auto ny = static_cast<std::int64_t>(std::min(4096.0, std::floor((hi.y() - lo.y()) / cell) + 1));
-  auto cell_of = [&](const Vec2& x) {
-    const auto cx = std::clamp<std::int64_t>(static_cast<std::int64_t>((x.x() - lo.x()) / cell), 0, nx - 1);
-    const auto cy = std::clamp<std::int64_t>(static_cast<std::int64_t>((x.y() - lo.y()) / cell), 0, ny - 1);
-    return cy * nx + cx;
+  // At most ~12 cells per particle (a packing needs about one): one particle
+  // flung far away, or NaN positions after a blow-up, made a 4096 × 4096 grid
+  // to sweep at every rebuild (found by fuzzing). Larger cells stay correct,
+  // and the sorted pair list does not depend on the grid.
+  const double ex = hi.x() - lo.x(), ey = hi.y() - lo.y();
+  const double budget = 4.0 * static_cast<double>(n) + 16;
+  const double cell =
+      std::max({2 * p.max_bounding_radius() + skin_, std::sqrt(ex * ey / budget), ex / budget, ey / budget});
+  const bool finite = std::isfinite(ex) && std::isfinite(ey) && std::isfinite(cell) && cell > 0;
+  const auto nx = finite ? static_cast<std::int64_t>(std::floor(ex / cell) + 1) : std::int64_t{1};
+  const auto ny = finite ? static_cast<std::int64_t>(std::floor(ey / cell) + 1) : std::int64_t{1};
+  // Clamped before the conversion: a double beyond the int64 range (positions
+  // 1e19 cells apart, or NaN after a blow-up) is undefined behaviour to convert.
+  auto index = [&](double offset, std::int64_t count) {
+    const double k = offset / cell;
+    return k >= 0 ? static_cast<std::int64_t>(std::min(k, static_cast<double>(count - 1))) : std::int64_t{0};
   };
+  auto cell_of = [&](const Vec2& x) { return index(x.y() - lo.y(), ny) * nx + index(x.x() - lo.x(), nx); };
   cell_start_.assign(static_cast<std::size_t>(nx * ny + 1), 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(cell_of(p.position[i]) + 1)];
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];

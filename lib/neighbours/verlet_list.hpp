@@ -33,6 +33,8 @@ class VerletList {
   void build(const Particles& p, std::vector<ParticlePair>& pairs);
   double skin() const { return skin_; }
   std::uint64_t builds() const { return builds_; }
+  // Cells of the last build's grid (at most ~12 per particle).
+  std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
 
  private:
   VerletSettings settings_;

@@ -35,7 +35,7 @@ std::vector<Vec2> erode(const std::vector<Vec2>& cell, double r) {
       const Vec2& q = poly[(a + 1) % m];
       const double sp = out.dot(p) - limit, sq = out.dot(q) - limit;
       if (sp <= 0) next.push_back(p);
-      if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) next.push_back(p + (sp / (sp - sq)) * (q - p));
+      if ((sp < 0 && sq > 0) || (sp > 0 && sq < 0)) next.emplace_back(p + (sp / (sp - sq)) * (q - p));
     }
     poly.swap(next);
   }
@@ -66,7 +66,7 @@ std::vector<ParticleSpec> voronoi_sample(const SampleSettings& s) {
     if (core.empty())
       throw SceneError(fmt::format("[sample] radius = {} erodes Voronoi cell {} (area {}) away; use a smaller radius",
                                    s.radius, out.size(), signed_area(cell.vertices)));
-    for (const Vec2& x : core) p.vertices.push_back(x + shift);
+    for (const Vec2& x : core) p.vertices.emplace_back(x + shift);
     out.push_back(std::move(p));
   }
   return out;

@@ -111,7 +111,7 @@ std::vector<VoronoiCell> periodic_voronoi(const VoronoiSettings& s) {
     for (long long i = 0; i < rx; ++i)
       for (int b = 0; b < cy; ++b)
         for (int a = 0; a < cx; ++a) {
-          const Vec2& o = offsets[static_cast<std::size_t>(b * cx + a)];
+          const Vec2& o = offsets[static_cast<std::size_t>(b) * cx + a];
           pts.emplace_back((static_cast<double>(a + i * cx) + o.x()) * ell,
                            (static_cast<double>(b + j * cy) + o.y()) * ell);
         }

@@ -13,8 +13,8 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   const double m = density * shape.area();
   const double inertia = density * shape.polar_moment();
   position.push_back(shape.origin());
-  velocity.push_back(Vec2::Zero());
-  force.push_back(Vec2::Zero());
+  velocity.emplace_back(Vec2::Zero());
+  force.emplace_back(Vec2::Zero());
   angle.push_back(0.0);
   angular_velocity.push_back(0.0);
   torque.push_back(0.0);
