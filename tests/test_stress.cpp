@@ -530,7 +530,6 @@ struct RunResult {
   double dt = 0;
 };
 
-bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
 double override_factor(double factor) {
   if (const char* s = std::getenv("SPRAT_STRESS_DT_FACTOR")) return std::atof(s);
@@ -597,18 +596,9 @@ RunResult run_case(const StressCase& c, const Model& m) {
     return nullptr;
   };
   auto observe = [&] {
-    for (std::size_t i = 0; i < n; ++i) {
-      const char* bad = !finite(P.position[i])                 ? "position"
-                        : !finite(P.velocity[i])               ? "velocity"
-                        : !std::isfinite(P.angle[i])           ? "angle"
-                        : !std::isfinite(P.angular_velocity[i]) ? "angular velocity"
-                        : !finite(P.force[i])                  ? "force"
-                        : !std::isfinite(P.torque[i])          ? "torque"
-                                                               : nullptr;
-      if (bad && r.finite) {
-        r.finite = false;
-        r.first_bad = std::string(bad) + " of particle " + std::to_string(i) + " at step " + std::to_string(w.steps());
-      }
+    if (const std::string bad = non_finite(w); !bad.empty() && r.finite) {
+      r.finite = false;
+      r.first_bad = bad + " at step " + std::to_string(w.steps());
     }
     // Overlaps between bodies.
     for (const PairContact& pc : w.contacts().pairs()) {

@@ -138,7 +138,8 @@ std::vector<WorkPrecisionPoint> run_accuracy(const AccuracySettings& settings, c
              r.energy_change, 0});
       }
     for (const std::string& scheme : adaptive)
-      for (double rtol = 1e-4; rtol > 1e-12; rtol /= 10) {
+      for (int e = 4; e <= 12; ++e) {
+        const double rtol = std::pow(10.0, -e);
         const double dt = kHexagonTime / 256;
         const Run r = run_hexagons(scheme, dt, rtol);
         add({"hexagons", scheme, dt, rtol, r.seconds, r.steps / r.seconds, trajectory_error(r, ref, length),

@@ -18,25 +18,6 @@ namespace {
 
 bool finite(const Vec2& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
 
-// The first non-finite value of the state, or "" when all are finite.
-std::string non_finite(const World& w) {
-  const Particles& P = w.particles();
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    const char* what = !finite(P.position[i])           ? "position"
-                       : !finite(P.velocity[i])         ? "velocity"
-                       : !std::isfinite(P.angle[i])     ? "angle"
-                       : !std::isfinite(P.angular_velocity[i]) ? "angular velocity"
-                       : !finite(P.force[i])            ? "force"
-                       : !std::isfinite(P.torque[i])    ? "torque"
-                                                        : nullptr;
-    if (what) return fmt::format("non-finite {} of particle {}", what, i);
-  }
-  if (w.has_walls())
-    for (int k = 0; k < kWallCount; ++k)
-      if (!std::isfinite(w.walls().position[k]) || !std::isfinite(w.walls().velocity[k]))
-        return fmt::format("non-finite state of wall {}", k);
-  return {};
-}
 
 // Random velocities (translation and spin, each component uniform) added to
 // the particles', scaled so that they carry `energy` joules.
@@ -61,6 +42,25 @@ void kick(World& w, double energy, std::uint64_t seed) {
 }
 
 }  // namespace
+
+std::string non_finite(const World& w) {
+  const Particles& P = w.particles();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const char* what = !finite(P.position[i])           ? "position"
+                       : !finite(P.velocity[i])         ? "velocity"
+                       : !std::isfinite(P.angle[i])     ? "angle"
+                       : !std::isfinite(P.angular_velocity[i]) ? "angular velocity"
+                       : !finite(P.force[i])            ? "force"
+                       : !std::isfinite(P.torque[i])    ? "torque"
+                                                        : nullptr;
+    if (what) return fmt::format("non-finite {} of particle {}", what, i);
+  }
+  if (w.has_walls())
+    for (int k = 0; k < kWallCount; ++k)
+      if (!std::isfinite(w.walls().position[k]) || !std::isfinite(w.walls().velocity[k]))
+        return fmt::format("non-finite state of wall {}", k);
+  return {};
+}
 
 double stability_energy(const World& w, const ContactSettings&) {
   const EnergyLedger l = energy_ledger(w);

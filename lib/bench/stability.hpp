@@ -92,6 +92,10 @@ Scene stability_scene(const Scene& scene, const std::string& scheme, double fact
 // One probe of `scene` (explicit particles; its [integrator] scheme) at Δt = factor · √(m_min/k_n).
 StabilityProbe probe_stability(const Scene& scene, double factor, const StabilitySettings& s);
 
+// The first non-finite value of a world's state ("non-finite velocity of
+// particle 3", "non-finite state of wall 1"), or "" when all are finite.
+std::string non_finite(const World& w);
+
 // The bracketing and bisection above, on any predicate stable(f).
 StabilityBracket bisect_stability_limit(const std::function<bool(double)>& stable, const StabilitySettings& s);
 
