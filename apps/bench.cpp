@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "bench/accuracy.hpp"
+#include "bench/speed.hpp"
 #include "bench/stability.hpp"
 #include "bench/throughput.hpp"
 #include "io/sample_file.hpp"
@@ -38,6 +39,18 @@ Scene small_sample() {
 }
 
 const std::vector<std::string> kSchemes{"gear5", "gear4", "verlet"};  // the fixed-step schemes
+
+// The folder of prepared packings: --cache, else $TMPDIR/sprat-throughput
+// (or /tmp/...); "none": no cache ("").
+std::string packing_cache(const std::string& option) {
+  std::string cache = option;
+  if (cache.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    cache = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
+  }
+  if (cache == "none") cache.clear();
+  return cache;
+}
 
 }  // namespace
 
@@ -178,12 +191,7 @@ CLI::App* add_bench_throughput(CLI::App& bench, ThroughputOptions& o) {
 }
 
 int bench_throughput(const ThroughputOptions& o) {
-  std::string cache = o.cache;
-  if (cache.empty()) {
-    const char* tmp = std::getenv("TMPDIR");
-    cache = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
-  }
-  if (cache == "none") cache.clear();
+  const std::string cache = packing_cache(o.cache);
   if (!o.json)
     std::cout << fmt::format("# law B (spheropolygon, tangential none, viscous damping), {}, walls held, 1 thread; "
                              "the LAMMPS peer's packing (lib/bench/throughput.hpp)\n",
@@ -232,6 +240,76 @@ int bench_throughput(const ThroughputOptions& o) {
     }
     std::cout << std::flush;
   }
+  return 0;
+}
+
+CLI::App* add_bench_speed(CLI::App& bench, SpeedOptions& o) {
+  auto* c = bench.add_subcommand("speed", "particle-steps/s per contact law, size and thread count on dense packings, "
+                                          "with the phase split and the memory per particle; writes speed.csv");
+  c->add_option("--n", o.sizes, "particles; repeat for several (default 400 1600 6400 25600)")
+      ->check(CLI::Range(std::size_t{2}, std::size_t{100000000}));
+  c->add_option("--law", o.laws, "overlap_area and/or spheropolygon (default: both)")
+      ->check(CLI::IsMember({"overlap_area", "spheropolygon"}));
+  c->add_option("--threads", o.threads, "OpenMP threads; repeat for several (default 1 2)")->check(CLI::Range(1, 256));
+  c->add_option("--steps", o.steps, "timed steps per case (default 2e6 / N, at least 50)")->check(CLI::PositiveNumber);
+  c->add_option("--warmup", o.warmup, "untimed steps before them (default steps / 10, at least 20)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--scheme", o.scheme, "integrator (default verlet)")->check(CLI::IsMember({"verlet", "gear4", "gear5"}));
+  c->add_option("--out", o.out, "folder for speed.csv (default out/bench)");
+  c->add_option("--cache", o.cache, "folder of the prepared packings (as for bench throughput; \"none\": prepare every time)");
+  c->add_flag("--quick", o.quick, "a smoke run: N = 400 and 1600, 200 steps (unless --n / --steps are given)");
+  c->add_flag("--json", o.json, "print one JSON object per case instead of the table");
+  return c;
+}
+
+int bench_speed(const SpeedOptions& o) {
+  SpeedSettings s;
+  s.sizes = o.sizes;
+  s.laws = o.laws;
+  s.threads = o.threads;
+  s.steps = o.steps;
+  s.warmup = o.warmup;
+  s.scheme = o.scheme;
+  s.cache_dir = packing_cache(o.cache);
+  if (o.quick) {
+    if (o.sizes == SpeedOptions{}.sizes) s.sizes = {400, 1600};
+    if (o.steps == 0) s.steps = 200;
+  }
+  std::filesystem::create_directories(o.out);
+  const std::string path = o.out + "/speed.csv";
+  if (!o.json)
+    std::cout << fmt::format("# {}, walls held, the LAMMPS peer's packings (lib/bench/speed.hpp); phases in % of the "
+                             "timed wall time\n",
+                             s.scheme)
+              << fmt::format("{:<14} {:>6} {:>3} {:>6} {:>12} {:>8} {:>6} {:>6} {:>6}  {:<24} {:>8} {:>8}\n", "law",
+                             "N", "thr", "steps", "psteps_per_s", "us/step", "z", "builds", "cpu%",
+                             "predict/nbrs/forces/corr", "B/part", "table");
+  const std::vector<SpeedCase> cases = run_speed(s, [&](const SpeedCase& c) {
+    const PhaseTimes& t = c.phases;
+    const double other = std::max(0.0, c.seconds - t.total());
+    if (o.json) {
+      std::cout << fmt::format(
+          "{{\"law\": \"{}\", \"scheme\": \"{}\", \"n\": {}, \"threads\": {}, \"steps\": {}, \"warmup\": {}, "
+          "\"seconds\": {}, \"cpu_seconds\": {}, \"particle_steps_per_s\": {}, \"contacts_per_particle\": {}, "
+          "\"candidates_per_particle\": {}, \"neighbour_builds\": {}, \"phases\": {{\"predict\": {}, "
+          "\"neighbours\": {}, \"forces\": {}, \"correct\": {}, \"other\": {}}}, \"bytes_per_particle\": {}, "
+          "\"table_bytes_per_particle\": {}, \"tiled\": {}}}\n",
+          c.law, c.scheme, c.n, c.threads, c.steps, c.warmup, c.seconds, c.cpu_seconds, c.particle_steps_per_second,
+          c.contacts_per_particle, c.candidates_per_particle, c.neighbour_builds, t.predict, t.neighbours, t.forces,
+          t.correct, other, c.bytes_per_particle, c.table_bytes_per_particle, c.tiled);
+    } else {
+      const double pc = c.seconds > 0 ? 100.0 / c.seconds : 0.0;
+      std::cout << fmt::format(
+          "{:<14} {:>6} {:>3} {:>6} {:>12.4g} {:>8.1f} {:>6.3f} {:>6} {:>6.0f}  {:<24} {:>8.0f} {:>8.0f}\n", c.law, c.n,
+          c.threads, c.steps, c.particle_steps_per_second, 1e6 * c.seconds / c.steps, c.contacts_per_particle,
+          c.neighbour_builds, pc * c.cpu_seconds,
+          fmt::format("{:.0f}/{:.0f}/{:.0f}/{:.0f}", pc * t.predict, pc * t.neighbours, pc * t.forces, pc * t.correct),
+          c.bytes_per_particle, c.table_bytes_per_particle);
+    }
+    std::cout << std::flush;
+  });
+  write_text_file(path, speed_csv(cases));
+  if (!o.json) std::cout << "wrote " << path << "\n";
   return 0;
 }
 

@@ -10,6 +10,9 @@
 //   sprat bench throughput [--particles N]... [--steps K] [--json]
 //     law-B particle-steps/s on the dense packing of the LAMMPS peer
 //     (lib/bench/throughput.hpp), with contacts per particle and the phase split.
+//   sprat bench speed [--n N]... [--law L]... [--threads T]... [--steps K] [--json] [--out DIR]
+//     particle-steps/s per law, size and thread count on dense packings
+//     (lib/bench/speed.hpp); writes DIR/speed.csv, prints a table.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,5 +55,20 @@ struct ThroughputOptions {
 };
 CLI::App* add_bench_throughput(CLI::App& bench, ThroughputOptions& o);
 int bench_throughput(const ThroughputOptions& o);
+
+struct SpeedOptions {
+  std::vector<std::size_t> sizes = {400, 1600, 6400, 25600};
+  std::vector<std::string> laws = {"overlap_area", "spheropolygon"};
+  std::vector<int> threads = {1, 2};
+  int steps = 0;   // 0: 2e6 / N (at least 50)
+  int warmup = 0;  // 0: steps / 10 (at least 20)
+  std::string scheme = "verlet";
+  std::string out = "out/bench";
+  std::string cache;  // as ThroughputOptions::cache
+  bool quick = false;  // N = 400 and 1,600, 200 steps: a smoke run
+  bool json = false;
+};
+CLI::App* add_bench_speed(CLI::App& bench, SpeedOptions& o);
+int bench_speed(const SpeedOptions& o);
 
 }  // namespace sprat::app

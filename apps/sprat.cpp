@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   auto* bench_accuracy = sprat::app::add_bench_accuracy(*bench, accuracy_opt);
   sprat::app::ThroughputOptions throughput_opt;
   auto* bench_throughput = sprat::app::add_bench_throughput(*bench, throughput_opt);
+  sprat::app::SpeedOptions speed_opt;
+  auto* bench_speed = sprat::app::add_bench_speed(*bench, speed_opt);
 
   CLI11_PARSE(app, argc, argv);
   opt.progress = isatty(STDERR_FILENO) && !opt.quiet;
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
   if (compare->parsed()) return sprat::app::run_guarded([&] { return sprat::app::compare(opt); });
   if (bench_stability->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_stability(bench_opt); });
   if (bench_accuracy->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_accuracy(accuracy_opt); });
+  if (bench_speed->parsed()) return sprat::app::run_guarded([&] { return sprat::app::bench_speed(speed_opt); });
   if (bench_throughput->parsed())
     return sprat::app::run_guarded([&] { return sprat::app::bench_throughput(throughput_opt); });
   if (collide->parsed()) return sprat::app::run_guarded([&] { return sprat::app::collide(opt); });

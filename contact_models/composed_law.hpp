@@ -51,6 +51,7 @@ class ComposedLaw {
     [[maybe_unused]] std::conditional_t<Tangential::kHasHistory && kContinues,
                                         std::array<ContactPoint, kMaxDeferred>, std::array<ContactPoint, 0>> deferred;
     [[maybe_unused]] int held = 0;
+    const double m_eff = Damping::kActive ? effective_mass(i.mass, j.mass) : 0.0;  // once per pair, not per point
     normal_.points(i, j, [&](const ContactPoint& g) {
       if constexpr (Tangential::kHasHistory) {
         Spring* s = find_spring(state, g.feature, seen);
@@ -62,9 +63,9 @@ class ComposedLaw {
         }
         Spring scratch;
         if (!s) s = new_spring(state, g, seen, scratch, i, j);
-        contact_point(i, j, g, s, state, dt, flows, apply);
+        contact_point(i, j, g, s, m_eff, state, dt, flows, apply);
       } else {
-        contact_point(i, j, g, nullptr, state, dt, flows, apply);
+        contact_point(i, j, g, nullptr, m_eff, state, dt, flows, apply);
       }
     });
     if constexpr (Tangential::kHasHistory && kContinues) {
@@ -73,7 +74,7 @@ class ComposedLaw {
         Spring scratch;
         Spring* s = continued_spring(state, g.feature, seen);
         if (!s) s = new_spring(state, g, seen, scratch, i, j);
-        contact_point(i, j, g, s, state, dt, flows, apply);
+        contact_point(i, j, g, s, m_eff, state, dt, flows, apply);
       }
     }
     if constexpr (Tangential::kHasHistory) drop_unseen(state, seen);
@@ -157,8 +158,8 @@ class ComposedLaw {
 
   // One contact point with its spring `s` (nullptr without history).
   template <class Other, class Apply>
-  void contact_point(const Body& i, const Other& j, const ContactPoint& g, Spring* s, ContactState& state, double dt,
-                     EnergyFlows& flows, Apply& apply) const {
+  void contact_point(const Body& i, const Other& j, const ContactPoint& g, Spring* s, double m_eff, ContactState& state,
+                     double dt, EnergyFlows& flows, Apply& apply) const {
     const Vec2 n = g.normal;
     const Vec2 t = perp(n);
     double f_n = g.fn, f_t = 0.0;
@@ -175,13 +176,13 @@ class ComposedLaw {
         flows.tangential_energy += tangential_.energy(*s);
       }
       if constexpr (Damping::kActive) {
-        const Vec2 d = damping_.force(effective_mass(i.mass, j.mass), v_n, v_t);
+        const Vec2 d = damping_.force(m_eff, v_n, v_t);
         f_n += d.x();
         f_t += d.y();
         flows.damping -= (d.x() * v_n + d.y() * v_t) * dt;
       }
     }
-    (void)s;
+    (void)s, (void)m_eff;
     state.fn += g.fn;
     state.overlap += g.overlap;
     ++state.points;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "geometry/edge_frame.hpp"
 #include "geometry/vec.hpp"
 #include "system/contact_table.hpp"
 
@@ -20,6 +21,11 @@ struct Body {
   double mass;
   double equal_area_radius;
   double radius;  // sweep radius (spheropolygons; 0 for law A)
+  // Cached per step by Particles (law B): the world-frame edge frames and the
+  // largest vertex distance from the position. A body built without them
+  // (empty span, negative reach) has them computed per pair.
+  std::span<const EdgeFrame> edges = {};
+  double core_reach = -1;
 };
 
 // A wall: its material is the half-plane {x : inward·x ≤ offset}; it moves

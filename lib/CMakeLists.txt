@@ -34,6 +34,7 @@ add_library(sprat_lib STATIC
   bench/stability.cpp
   bench/accuracy.cpp
   bench/throughput.cpp
+  bench/speed.cpp
 )
 target_link_libraries(sprat_lib
   PUBLIC sprat_core sprat_contact_models

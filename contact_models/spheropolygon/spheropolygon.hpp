@@ -15,11 +15,26 @@
 // V–X: forces and torques are the exact gradient of U (tested by finite
 // differences in tests/test_spheropolygon.cpp).
 //
-// Algorithm (points()): for every vertex V of one core whose distance to the
-// other body's position exceeds neither that core's reach (largest vertex
-// distance) + r_i + r_j (a cheap O(n) cull), for every edge [A, B] of the
-// other core: t = clamp((V−A)·(B−A)/|B−A|², 0, 1), X = A + t (B−A), emit a
-// ContactPoint if d < r_i + r_j. No allocation, no virtual call.
+// Algorithm (points()), for the vertices V of one core against the edges of
+// the other (both directions), no allocation, no virtual call:
+//   cull V unless |V − position_b| < reach_b + r_i + r_j (reach_b: largest
+//     vertex distance of b's core, cached per particle), as a branch-free bit
+//     mask over a's vertices (a settled packing's outcomes are as good as
+//     random to the branch predictor once it has more than a few hundred
+//     grains);
+//   line test, branch free over b's edges: s_e = n_e · (V − A_e) with n_e the
+//     edge's outward unit normal (cached per particle and step, with the unit
+//     tangent τ_e and the length L_e); the segment distance is ≥ |s_e|, so
+//     only edges with |s_e| < r_i + r_j are kept (a bit mask, usually 0–2 set);
+//   per kept edge: u = τ_e · (V − A_e); inside the edge (0 < u < L_e) the
+//     closest point is the foot of the perpendicular, d = |s_e| and the
+//     direction V → X is ∓n_e (no root); otherwise X is the nearer end
+//     (A_e or B_e) and d = |X − V|; emit a ContactPoint if d < r_i + r_j.
+// This is the clamped projection t = clamp((V−A)·(B−A)/|B−A|², 0, 1) of the
+// plain algorithm, evaluated with cached data: the same points, equal within
+// round-off (a vertex with a non-finite coordinate now finds no edge instead
+// of a NaN point). Bodies built without the cache (tests, fuzzers) get the
+// frames computed per call.
 //
 // Rules chosen here (documented because DESIGN leaves them open):
 // - Edges: a core with n ≥ 3 vertices has its n edges (k → k+1); a 2-vertex
@@ -70,11 +85,16 @@
 // core's edge deeply (d → 0 and beyond) is not repelled more: the law is
 // meant for overlaps small compared with the radii.
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include "contact_models/contact.hpp"
+#include "geometry/edge_frame.hpp"
+#include "geometry/polygon.hpp"
 
 namespace sprat {
 
@@ -101,8 +121,8 @@ class SpheropolygonNormal {
     const double reach = i.radius + j.radius;
     if (ni == 1 && nj == 1) {  // disk–disk: the one vertex–vertex pair
       ContactPoint g;
-      if (vertex_edge(i.vertices[0], i.radius, j.vertices[0], j.vertices[0], j.radius, reach,
-                      Vec2(i.position - j.position), true, g)) {
+      if (vertex_point(i.vertices[0], i.radius, j.vertices[0], j.radius, reach, Vec2(i.position - j.position), true,
+                       g)) {
         g.feature = feature(false, 0, 0, 1);
         emit(g);
       }
@@ -132,28 +152,57 @@ class SpheropolygonNormal {
   double k_n() const { return s_.k_n; }
 
  private:
-  static std::size_t edge_count(std::size_t n) { return n >= 3 ? n : (n == 2 ? 1 : 0); }
-
   // Vertices of `a` against the edges of `b`; vertex_of_j tells whether `a`
   // is body j of the pair (then the normal is flipped to keep i → j).
   template <class Emit>
   void vertices_against_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Emit& emit) const {
-    const std::size_t na = a.vertices.size(), nb = b.vertices.size();
-    const std::size_t edges = edge_count(nb);
+    const std::size_t edges = edge_count(b.vertices.size());
     if (edges == 0) return;
-    double core = 0;  // reach of b's core about its position
-    for (const Vec2& x : b.vertices) core = std::max(core, (x - b.position).squaredNorm());
-    const double cull = std::sqrt(core) + reach;
-    for (std::size_t k = 0; k < na; ++k) {
-      const Vec2& v = a.vertices[k];
-      if ((v - b.position).squaredNorm() >= cull * cull) continue;
+    double core = b.core_reach;
+    if (core < 0) {  // a body built without the cache: compute it here
+      double c2 = 0;
+      for (const Vec2& x : b.vertices) c2 = std::max(c2, (x - b.position).squaredNorm());
+      core = std::sqrt(c2);
+    }
+    if (b.edges.size() >= edges) {
+      scan(a, b, b.edges, core, vertex_of_j, reach, emit);
+      return;
+    }
+    std::array<EdgeFrame, kMaxPolygonVertices> local;
+    edge_frames(b.vertices, local);
+    scan(a, b, {local.data(), edges}, core, vertex_of_j, reach, emit);
+  }
+
+  // The scan of vertices_against_edges with b's edge frames and core reach.
+  template <class Emit>
+  void scan(const Body& a, const Body& b, std::span<const EdgeFrame> frame, double core, bool vertex_of_j,
+            double reach, Emit& emit) const {
+    const std::size_t na = a.vertices.size(), nb = b.vertices.size();
+    const std::size_t edges = frame.size();
+    const double cull = core + reach, cull2 = cull * cull;
+    const Vec2* corner = b.vertices.data();
+    const EdgeFrame* f = frame.data();
+    // Vertices within the cull circle, no branch: bit k for vertex k.
+    std::uint32_t inside = 0;
+    for (std::size_t k = 0; k < na; ++k)
+      inside |= static_cast<std::uint32_t>((a.vertices[k] - b.position).squaredNorm() < cull2) << k;
+    while (inside) {
+      const auto k = static_cast<std::size_t>(std::countr_zero(inside));
+      inside &= inside - 1;
+      const Vec2 v = a.vertices[k];
+      // Line test over every edge, no branch: bit e set when |s_e| < reach.
+      std::uint32_t near = 0;
       for (std::size_t e = 0; e < edges; ++e) {
-        const Vec2& p = b.vertices[e];
-        const Vec2& q = b.vertices[e + 1 == nb ? 0 : e + 1];
-        // d = 0 fallback: the edge's outward normal (CCW core), from b to a.
-        const Vec2 out(q.y() - p.y(), p.x() - q.x());
+        const Vec2 w = v - corner[e];
+        const double s = f[e].tangent.y() * w.x() - f[e].tangent.x() * w.y();
+        near |= static_cast<std::uint32_t>(std::abs(s) < reach) << e;
+      }
+      while (near) {
+        const auto e = static_cast<std::size_t>(std::countr_zero(near));
+        near &= near - 1;
         ContactPoint g;
-        if (vertex_edge(v, a.radius, p, q, b.radius, reach, out, !vertex_of_j, g)) {
+        if (vertex_edge(v, a.radius, corner[e], corner[e + 1 == nb ? 0 : e + 1], f[e], b.radius, reach, !vertex_of_j,
+                        g)) {
           g.feature = feature(vertex_of_j, k, e, edges);
           emit(g);
         }
@@ -161,18 +210,32 @@ class SpheropolygonNormal {
     }
   }
 
-  // One vertex–edge pair: V (radius r_v) against the segment [p, q] (radius
-  // r_e). `away` is a direction from the edge towards V used only if d = 0;
-  // vertex_of_i: V belongs to body i. Fills g except its feature.
-  bool vertex_edge(const Vec2& v, double r_v, const Vec2& p, const Vec2& q, double r_e, double reach, const Vec2& away,
-                   bool vertex_of_i, ContactPoint& g) const {
-    const Vec2 e = q - p;
-    const double ee = e.squaredNorm();
-    const double t = ee > 0 ? std::clamp((v - p).dot(e) / ee, 0.0, 1.0) : 0.0;
-    const Vec2 x = p + t * e;
+  // One vertex–edge pair: V (radius r_v) against the segment [p, q] with
+  // frame f (radius r_e), |s| < reach known. vertex_of_i: V belongs to body
+  // i. Fills g except its feature.
+  bool vertex_edge(const Vec2& v, double r_v, const Vec2& p, const Vec2& q, const EdgeFrame& f, double r_e,
+                   double reach, bool vertex_of_i, ContactPoint& g) const {
+    const Vec2 w = v - p;
+    const Vec2 n = outward(f);
+    const double u = f.tangent.dot(w);
+    if (!(u > 0 && u < f.length))  // beyond an end: the end is the closest point
+      return vertex_point(v, r_v, u > 0 ? q : p, r_e, reach, Vec2(f.length * n), vertex_of_i, g);
+    // The foot of the perpendicular: d = |s|, direction V → X = −sign(s) n
+    // (−n, the edge's outward normal reversed, also for s = 0).
+    const double s = n.dot(w);
+    const double d = std::abs(s);
+    const Vec2 dir = s < 0 ? n : Vec2(-n);
+    fill(v, r_v, r_e, reach, d, dir, vertex_of_i, g);
+    return true;
+  }
+
+  // V (radius r_v) against the point X (radius r_e). `away` is a direction
+  // from X towards V used only if d = 0; vertex_of_i: V belongs to body i.
+  bool vertex_point(const Vec2& v, double r_v, const Vec2& x, double r_e, double reach, const Vec2& away,
+                    bool vertex_of_i, ContactPoint& g) const {
     const Vec2 dv = x - v;  // from the vertex to its closest point
     const double d2 = dv.squaredNorm();
-    if (d2 >= reach * reach) return false;
+    if (!(d2 < reach * reach)) return false;
     double d = std::sqrt(d2);
     Vec2 u;  // unit, from V towards X
     if (d2 >= std::numeric_limits<double>::min()) {
@@ -188,13 +251,19 @@ class SpheropolygonNormal {
       const double al = away.norm();
       u = al > 0 ? Vec2(-away / al) : Vec2(1.0, 0.0);
     }
+    fill(v, r_v, r_e, reach, d, u, vertex_of_i, g);
+    return true;
+  }
+
+  // The point at distance d < reach along the unit direction u (V → X).
+  void fill(const Vec2& v, double r_v, double r_e, double reach, double d, const Vec2& u, bool vertex_of_i,
+            ContactPoint& g) const {
     const double delta = reach - d;
     g.normal = vertex_of_i ? u : Vec2(-u);
     g.point = v + (0.5 * (d + r_v - r_e)) * u;
     g.overlap = delta;
     g.fn = s_.k_n * delta;
     g.energy = 0.5 * s_.k_n * delta * delta;
-    return true;
   }
 
   SpheropolygonSettings s_;

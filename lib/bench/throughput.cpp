@@ -1,5 +1,7 @@
 #include "bench/throughput.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -54,7 +56,8 @@ std::string preparation_key(const ThroughputSettings& s) {
   return fmt::format("throughput-packing v2 N={} seed={} R0={} ratio={} amax={} spacing={} rho={} k_n={} c_n={} c_t={} "
                      "dtf={} phi1={} p={} t={},{},{} drag={} wall_gamma={}",
                      s.particles, s.seed, s.core_radius, s.radius_ratio, s.aspect_max, s.spacing, s.density, s.k_n,
-                     s.c_n, s.c_t, s.dt_fraction, s.phi1, s.pressure, s.t1, s.t2, s.t3, s.drag, s.wall_gamma);
+                     s.c_n, s.c_t, s.dt_fraction, s.phi1, s.pressure, s.t1, s.t2, s.t3, s.drag, s.wall_gamma) +
+         (s.law == "spheropolygon" ? std::string() : " law=" + s.law);  // law B's keys as before
 }
 
 // −drag·v on every particle (and the same decay rate on its spin), applied
@@ -130,6 +133,8 @@ std::uint64_t steps_for(double time, double dt) {
 
 Scene throughput_scene(const ThroughputSettings& s) {
   if (s.particles < 2) throw SceneError("bench throughput: needs at least 2 particles");
+  const bool law_a = s.law == "overlap_area";
+  if (!law_a && s.law != "spheropolygon") throw SceneError("bench throughput: unknown law \"" + s.law + "\"");
   std::mt19937_64 rng(s.seed);
   const double r = s.radius_ratio * s.core_radius;
   std::vector<std::vector<Vec2>> cores;
@@ -149,19 +154,25 @@ Scene throughput_scene(const ThroughputSettings& s) {
   std::uniform_real_distribution<double> u(-jit, jit);
 
   Scene sc;
-  sc.source = fmt::format("<bench throughput N={} seed={}>", s.particles, s.seed);
+  sc.source = fmt::format("<bench throughput N={} seed={}{}>", s.particles, s.seed, law_a ? " law A" : "");
   for (std::size_t k = 0; k < s.particles; ++k) {
     const std::size_t row = k / nx, column = k % nx;
     const double jx = u(rng), jy = u(rng);  // sequenced: the draws' order is fixed
     const Vec2 at((static_cast<double>(column) + 0.5) * S + jx, (static_cast<double>(row) + 0.5) * S + jy);
     ParticleSpec p;
-    for (const Vec2& v : cores[k]) p.vertices.emplace_back(v - shapes[k].origin() + at);
-    p.radius = r;
+    if (law_a) {  // the bare core, scaled about its centroid to the swept area
+      const ConvexPolygon core = ConvexPolygon::from_world(cores[k]);
+      const double f = std::sqrt(shapes[k].area() / core.area());
+      for (const Vec2& v : cores[k]) p.vertices.emplace_back(f * (v - core.origin()) + at);
+    } else {
+      for (const Vec2& v : cores[k]) p.vertices.emplace_back(v - shapes[k].origin() + at);
+      p.radius = r;
+    }
     sc.particles.push_back(std::move(p));
   }
   // The model: a mean-mass pair has LAMMPS's damping and contact time.
   const double m_eff = 0.5 * s.density * area / static_cast<double>(s.particles);
-  sc.contact.law = "spheropolygon";
+  sc.contact.law = s.law;
   sc.contact.tangential = "none";
   sc.contact.k_n = s.k_n;
   sc.contact.k_t = 0;
@@ -242,6 +253,10 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.scheme = s.scheme;
   Scene run = throughput_packing(s, r.prepare_seconds, r.packing);
   run.integrator.scheme = s.scheme;
+  // One thread unless asked: the peer runs on one core (and from 4096 pairs
+  // World would take every core OpenMP offers).
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(s.threads);
   World w = World::from_scene(run);
   w.walls().hold_all(true);
   w.initialise();
@@ -280,6 +295,7 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.points_per_contact = c.points_per_contact;
   r.wall_contacts_per_particle = c.walls_per_particle;
   r.candidates_per_particle = static_cast<double>(w.contacts().pairs().size()) / static_cast<double>(s.particles);
+  omp_set_num_threads(threads_before);
   return r;
 }
 

@@ -13,6 +13,9 @@
 // peer's LJ units taken as they are (sprat is scale free): k_n = 1e4, no
 // friction (tangential "none": the peer's `mu` is not a Coulomb friction),
 // no gravity.
+// Law A (`law = "overlap_area"`, for `sprat bench speed`): the same cores,
+// bare (radius 0), scaled about their centroid to the swept shape's area, the
+// same model and preparation otherwise.
 //
 // Damping: LAMMPS applies −c_n v_n and −c_t v_t per contact point (c in
 // force/velocity, c_n = 20, c_t = 5); sprat's is −m_eff (γ_n v_n n + γ_t v_t t)
@@ -46,9 +49,11 @@ namespace sprat {
 
 struct ThroughputSettings {
   std::size_t particles = 400;
+  std::string law = "spheropolygon";  // or "overlap_area" (law A)
   int steps = 2000;        // timed steps
   int warmup = 200;        // untimed steps before them (contact table warm)
   std::string scheme = "verlet";
+  int threads = 1;         // OpenMP threads of the timed run (World threads pairs from 4096 on: N ≳ 1,400 here)
   std::uint64_t seed = 1;
   // Shapes (gen_polygons.py).
   double core_radius = 0.5;   // R0: the core's equal-area radius

@@ -45,14 +45,15 @@ void VerletList::build(const Particles& p, std::vector<ParticlePair>& pairs) {
     return k >= 0 ? static_cast<std::int64_t>(std::min(k, static_cast<double>(count - 1))) : std::int64_t{0};
   };
   auto cell_of = [&](const Vec2& x) { return index(x.y() - lo.y(), ny) * nx + index(x.x() - lo.x(), nx); };
-  cell_start_.assign(static_cast<std::size_t>(nx * ny + 1), 0);
+  const auto cells = static_cast<std::size_t>(nx * ny + 1);
+  // Headroom for a grid that grows a little: no allocation once warm.
+  if (cell_start_.capacity() < cells) cell_start_.reserve(cells + cells / 4), fill_.reserve(cells + cells / 4);
+  cell_start_.assign(cells, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(cell_of(p.position[i]) + 1)];
   for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
   cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[static_cast<std::size_t>(cell_of(p.position[i]))]++] = static_cast<std::uint32_t>(i);
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);  // a member: no allocation once warm
+  for (std::size_t i = 0; i < n; ++i) cell_items_[fill_[static_cast<std::size_t>(cell_of(p.position[i]))]++] = static_cast<std::uint32_t>(i);
 
   auto try_pair = [&](std::uint32_t a, std::uint32_t b) {
     const double reach = p.bounding_radius(a) + p.bounding_radius(b) + skin_;

@@ -40,7 +40,7 @@ class VerletList {
   VerletSettings settings_;
   double skin_ = 0;
   std::vector<Vec2> reference_;
-  std::vector<std::uint32_t> cell_start_, cell_items_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, fill_;  // fill_: the bucket cursors of a build
   std::uint64_t builds_ = 0;
 };
 

@@ -4,7 +4,9 @@ namespace sprat {
 
 void ContactTable::rebuild(const std::vector<ParticlePair>& candidates) {
   scratch_.clear();
-  scratch_.reserve(candidates.size());
+  // Headroom: the two buffers swap at every rebuild, and a table whose size
+  // wobbles must not reallocate each time (no allocation once warm).
+  if (scratch_.capacity() < candidates.size()) scratch_.reserve(candidates.size() + candidates.size() / 4);
   // Both lists are sorted by (i, j): one merge pass carries the history over.
   std::size_t old = 0;
   for (const ParticlePair& c : candidates) {

@@ -26,16 +26,18 @@ struct Spring {
 
 struct ContactState {
   static constexpr int kMaxSprings = 8;  // a face-to-face law-B contact with corners has 8 points
-  std::array<Spring, kMaxSprings> spring{};
-  int springs = 0;
   // Summed over the pair's contact points at the last force evaluation (for
   // measurements): elastic normal force, tangential spring force, overlap
   // (area for law A, depth for law B), points touching, points sliding.
+  // First, next to PairContact's i and j: the force loop writes these for
+  // every pair, and reads the springs only with friction.
   double fn = 0, ft = 0, overlap = 0;
   Vec2 normal = Vec2::Zero();  // of the last contact point, from i to j
   int points = 0;
   bool touching = false;
   bool sliding = false;  // some point capped by Coulomb this step
+  int springs = 0;
+  std::array<Spring, kMaxSprings> spring{};
   void release() { *this = ContactState{}; }
   // The spring of `feature`, or nullptr.
   Spring* find(std::uint32_t feature) {

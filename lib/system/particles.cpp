@@ -27,9 +27,17 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   bounding_radius_.push_back(shape.bounding_radius());
   sweep_radius_.push_back(sweep_radius);
   max_bounding_radius_ = std::max(max_bounding_radius_, shape.bounding_radius());
-  for (const Vec2& v : shape.vertices()) body_vertices_.push_back(v);
+  double reach = 0;
+  for (const Vec2& v : shape.vertices()) {
+    body_vertices_.push_back(v);
+    reach = std::max(reach, v.norm());
+  }
+  core_reach_.push_back(reach);
   offset_.push_back(body_vertices_.size());
   world_vertices_.resize(body_vertices_.size());
+  world_edges_.resize(body_vertices_.size());
+  body_edges_.resize(body_vertices_.size());
+  edge_frames(body_vertices(size() - 1), {body_edges_.data() + offset_[size() - 1], shape.vertices().size()});
   return size() - 1;
 }
 
@@ -44,8 +52,14 @@ void Particles::update_world_vertices() {
   for (std::size_t i = 0; i < n; ++i) {
     const double c = std::cos(angle[i]), s = std::sin(angle[i]);
     const Vec2 x = position[i];
-    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k)
-      world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
+    if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)
+      for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+        world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
+        world_edges_[k] = {rotate(body_edges_[k].tangent, c, s), body_edges_[k].length};
+      }
+    } else {
+      for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
+    }
   }
 }
 

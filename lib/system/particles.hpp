@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "geometry/edge_frame.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/spheropolygon.hpp"
 #include "geometry/vec.hpp"
@@ -45,6 +46,15 @@ class Particles {
   std::span<const Vec2> world_vertices(std::size_t i) const {
     return {world_vertices_.data() + offset_[i], offset_[i + 1] - offset_[i]};
   }
+  // World-frame edge frames (geometry/edge_frame.hpp) as of the last
+  // update_world_vertices(); kept only for spheropolygons (sweep radius > 0,
+  // law B), empty for bare polygons (law A does not use them).
+  std::span<const EdgeFrame> world_edges(std::size_t i) const {
+    if (!(sweep_radius_[i] > 0)) return {};
+    return {world_edges_.data() + offset_[i], edge_count(offset_[i + 1] - offset_[i])};
+  }
+  // Largest distance of a core vertex from the position (rotation invariant).
+  double core_reach(std::size_t i) const { return core_reach_[i]; }
   void update_world_vertices();
 
   // Flat views for the integrators: translation as 2N doubles, rotation as N.
@@ -63,9 +73,10 @@ class Particles {
   std::size_t add_shape(const Shape& shape, double density, double sweep_radius);
 
   std::vector<double> mass_, inverse_mass_, inertia_, inverse_inertia_, area_;
-  std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_;
+  std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_, core_reach_;
   std::vector<std::size_t> offset_{0};
   std::vector<Vec2> body_vertices_, world_vertices_;
+  std::vector<EdgeFrame> body_edges_, world_edges_;  // same offsets as the vertices
   double max_bounding_radius_ = 0;
 };
 
