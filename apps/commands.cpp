@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "io/csv.hpp"
+#include "io/micro_output.hpp"
 #include "io/sample_file.hpp"
 #include "io/scene.hpp"
 #include "loading/collision.hpp"
@@ -148,7 +150,10 @@ std::unique_ptr<RatchetOutput> run_experiment(World& world, const Scene& scene, 
     if (!o.quiet) print_preparation(r);
   }
   auto out = std::make_unique<RatchetOutput>(dir);
-  run_cycles(world, scene, *out, progress_line(o.progress));
+  std::optional<MicroOutput> micro;  // [output] micro / vtk: micromechanics and ParaView files
+  if (scene.output.micro || scene.output.vtk) micro.emplace(world, scene, dir);
+  TeeObserver observers(*out, micro ? &*micro : nullptr);
+  run_cycles(world, scene, observers, progress_line(o.progress));
   end_progress_line(o.progress);
   return out;
 }

@@ -30,7 +30,10 @@ add_library(sprat_lib STATIC
   measure/measurements.cpp
   measure/energy.cpp
   measure/linear_fit.cpp
+  measure/micromechanics.cpp
   io/sample_file.cpp
+  io/micro_output.cpp
+  io/vtk_files.cpp
   bench/stability.cpp
   bench/accuracy.cpp
   bench/throughput.cpp

@@ -41,3 +41,15 @@ sprat_test(test_allocation)
 sprat_test(test_bench_speed)
 target_link_libraries(test_threads PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(test_cvode PRIVATE SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+sprat_test(test_micromechanics)
+target_compile_definitions(test_micromechanics PRIVATE SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+# The ParaView files read back by a real VTK reader (Debian's python3-vtk9,
+# so Debian's python, not a pyenv one); skipped (77) when the module is missing.
+find_program(SPRAT_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SPRAT_DEBIAN_PYTHON)
+  add_test(NAME vtk_readback
+           COMMAND ${SPRAT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_readback.py $<TARGET_FILE:sprat>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
+  set_tests_properties(vtk_readback PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+

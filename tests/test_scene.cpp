@@ -67,6 +67,10 @@ TEST(Scene, DefaultsAreTable1) {
   EXPECT_FALSE(s.walls.position.has_value());
   EXPECT_EQ(s.output.dir, "out/run");
   EXPECT_EQ(s.output.every, 1000);
+  EXPECT_FALSE(s.output.micro);  // a scene never pays for micromechanics it does not ask for
+  EXPECT_EQ(s.output.micro_every, 1);
+  EXPECT_EQ(s.output.micro_tracked, 8);
+  EXPECT_FALSE(s.output.vtk);
   EXPECT_TRUE(s.contacts.empty());
 }
 
@@ -93,6 +97,10 @@ amplitude = 2
 [output]
 dir = "out/x"
 every = 1
+micro = true
+micro_every = 5
+micro_tracked = 0
+vtk = true
 )",
                               "s.toml");
   EXPECT_EQ(s.contact.k_n, 1.6e8);
@@ -112,6 +120,10 @@ every = 1
   EXPECT_EQ(s.loading.amplitude, 2.0);  // fine when increasing
   EXPECT_EQ(s.output.dir, "out/x");
   EXPECT_EQ(s.output.every, 1);
+  EXPECT_TRUE(s.output.micro);
+  EXPECT_EQ(s.output.micro_every, 5);
+  EXPECT_EQ(s.output.micro_tracked, 0);
+  EXPECT_TRUE(s.output.vtk);
 }
 
 TEST(Scene, ReadsParticlesAndSprings) {
@@ -194,6 +206,11 @@ TEST(SceneErrors, OutOfRange) {
   expect_error("[loading]\ncycles = -1\n", 2, {"loading.cycles: must be ≥ 0"});
   expect_error("[loading]\namplitude = 1.5\n", 2, {"loading.amplitude: must be ≤ 1", "decrease", "got 1.5"});
   expect_error("[output]\nevery = 0\n", 2, {"output.every: must be ≥ 1, got 0"});
+  expect_error("[output]\nmicro_every = 0\n", 2, {"output.micro_every: must be ≥ 1, got 0"});
+  expect_error("[output]\nmicro_tracked = -1\n", 2, {"output.micro_tracked: must be ≥ 0, got -1"});
+  expect_error("[output]\nmicro_tracked = 10001\n", 2, {"output.micro_tracked: must be ≤ 10000, got 10001"});
+  expect_error("[output]\n\nmicro = 1\n", 3, {"output.micro: expected a boolean, got integer"});
+  expect_error("[output]\nvtk = \"yes\"\n", 2, {"output.vtk: expected a boolean, got string"});
   expect_error("[output]\ndir = \"\"\n", 2, {"output.dir: must not be empty"});
   expect_error("[[particle]]\nvertices = [[0, 0]]\nradius = -0.1\n", 3, {"particle[0].radius: must be ≥ 0"});
   expect_error("[[particle]]\nvertices = [[0, 0], [1, 0], [0, 1]]\n[[contact_spring]]\ni = 0\nj = 0\n", 5,
@@ -329,6 +346,10 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.loading.mode, b.loading.mode);
   EXPECT_EQ(a.output.dir, b.output.dir);
   EXPECT_EQ(a.output.every, b.output.every);
+  EXPECT_EQ(a.output.micro, b.output.micro);
+  EXPECT_EQ(a.output.micro_every, b.output.micro_every);
+  EXPECT_EQ(a.output.micro_tracked, b.output.micro_tracked);
+  EXPECT_EQ(a.output.vtk, b.output.vtk);
   ASSERT_EQ(a.contacts.size(), b.contacts.size());
   for (std::size_t k = 0; k < a.contacts.size(); ++k) {
     EXPECT_EQ(a.contacts[k].i, b.contacts[k].i);
@@ -430,6 +451,10 @@ Scene random_scene(Rng& r) {
   s.loading.cycles = r.integer(0, std::numeric_limits<int>::max());
   s.output.dir = r.pick({"out/run", "a \"quoted\" dir", "back\\slash\ttab", "ünïcødé/σ₂", "x\x01y"});
   s.output.every = r.integer(1, 100000);
+  s.output.micro = r.coin();
+  s.output.micro_every = r.integer(1, std::numeric_limits<int>::max());
+  s.output.micro_tracked = r.integer(0, 10000);
+  s.output.vtk = r.coin();
   return s;
 }
 
@@ -460,7 +485,8 @@ TEST(SceneWrite, WritesEveryKeyWithHeader) {
                           "[integrator]", "dt = 2.5e-06", "[sample]", "cells_x = 20", "seed = 1", "spacing = 1.05",
                           "[gravity]", "g = [0.0, -9.81]", "[walls]", "gamma_b = 40.0", "[preparation]",
                           "kinetic_threshold = 1e-10", "[loading]", "amplitude = 0.424", "mode = \"decrease\"",
-                          "[output]", "every = 1000"})
+                          "[output]", "every = 1000", "micro = false", "micro_every = 1", "micro_tracked = 8",
+                          "vtk = false"})
     EXPECT_NE(text.find(key), std::string::npos) << key << " not in:\n" << text;
   EXPECT_EQ(text.find("\ndt_factor ="), std::string::npos);
   EXPECT_EQ(text.find("\nposition ="), std::string::npos);

@@ -353,6 +353,10 @@ void read_compare(TableReader& r, CompareSettings& c) {
 void read_output(TableReader& r, OutputSettings& o) {
   r.string("dir", o.dir, /*non_empty=*/true);
   r.integer("every", o.every, 1);
+  r.boolean("micro", o.micro);
+  r.integer("micro_every", o.micro_every, 1);
+  r.integer("micro_tracked", o.micro_tracked, 0, 10000);
+  r.boolean("vtk", o.vtk);
 }
 
 // Reads [[name]] (a non-empty array of tables), calling read(reader) per entry.
@@ -612,6 +616,10 @@ std::string write_scene(const Scene& s, const std::string& extra_comment) {
   o += "\n[output]\n";
   o += fmt::format("dir = {}\n", fmt_string(s.output.dir));
   o += fmt::format("every = {}\n", s.output.every);
+  o += fmt::format("micro = {}\n", s.output.micro);
+  o += fmt::format("micro_every = {}\n", s.output.micro_every);
+  o += fmt::format("micro_tracked = {}\n", s.output.micro_tracked);
+  o += fmt::format("vtk = {}\n", s.output.vtk);
 
   o += "\n[compare]\nmodels = [";
   for (std::size_t k = 0; k < s.compare.models.size(); ++k) o += (k ? ", " : "") + fmt_string(s.compare.models[k]);

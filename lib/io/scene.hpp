@@ -99,6 +99,11 @@ struct LoadingSettings {
 struct OutputSettings {
   std::string dir = "out/run";
   int every = 1000;  // steps between time-series rows
+  // Micromechanics (lib/measure/micromechanics.hpp, written by lib/io/micro_output.hpp):
+  bool micro = false;    // micro/*.csv: contacts, distributions, fabric, sliding orientation, particles
+  int micro_every = 1;   // cycles between snapshots (contacts, distributions, particles, VTK)
+  int micro_tracked = 8; // contacts whose trajectories are followed (micro/tracked_contacts.csv)
+  bool vtk = false;      // vtk/*.vtp + *.pvd for ParaView
 };
 
 // `sprat compare`: the model configurations run on the same sample.
