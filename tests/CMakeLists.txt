@@ -53,3 +53,11 @@ if(SPRAT_DEBIAN_PYTHON)
   set_tests_properties(vtk_readback PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# The paper-figure validation runner's quick profile (validation/run via
+# validation/check_quick): 100 grains, both laws, minutes. Label `validation`
+# (`ctest -LE validation` leaves it out); not under the sanitizers (hours).
+if(NOT SPRAT_SANITIZE)
+  add_test(NAME validation_quick
+           COMMAND ${PROJECT_SOURCE_DIR}/validation/check_quick --sprat $<TARGET_FILE:sprat> --jobs 2)
+  set_tests_properties(validation_quick PROPERTIES LABELS validation TIMEOUT 900 PROCESSORS 2)
+endif()

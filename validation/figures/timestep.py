@@ -1,0 +1,53 @@
+"""Section 3: the ratcheting rate against the time step (law A, gear5)."""
+import math
+
+import numpy as np
+
+from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, done, fmt, plt, rate_fit, save
+
+ORDER = 60
+TITLE = "Time step — the rate against Δt (section 3)"
+PAPER = [
+    "“The time step is chosen by performing a set of simulations with 2000 loading cycles with different time step "
+    "values. Then we found an error in the permanent deformation per cycle lower than 3% when the time step lower "
+    "than Δt = 0.15√(m/k_n), where m is the minimal mass of the particles and k_n is the contact stiffness. Then we "
+    "choose Δt = 0.1√(m/k_n).”",
+]
+TOLERANCE = 0.03
+
+
+def plot(cases, out_dir):
+    cs = sorted(done(cases, tag="timestep", kind="ratchet"), key=lambda c: c.params["dt_factor"])
+    if len(cs) < 2:
+        why = ("the profile has no time-step cases (the full profile has them; at the quick size the round-off "
+               "spread of the rate, 52 % on 6 cycles of 100 grains per README, hides a 3 % effect)"
+               if not any("timestep" in c.tags for c in cases) else "fewer than 2 finished time-step cases")
+        return [Target("timestep.rate", "rate changes < 3 % for Δt < 0.15 √(m_min/k_n)", NOT_MEASURED, why,
+                       model="lawA-cs")]
+    f = np.array([c.params["dt_factor"] for c in cs])
+    fits = [rate_fit(c) for c in cs]
+    r = np.array([x.slope for x in fits])
+    se = np.array([x.slope_error for x in fits])
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.errorbar(f, r, yerr=np.where(np.isfinite(se), se, 0), fmt="o-", capsize=3)
+    ax.set_xlabel("Δt / √(m_min/k_n)")
+    ax.set_ylabel("Δγ/ΔN")
+    ax.axvline(0.15, color="k", ls=":", lw=0.8)
+    ax.set_title(f"law A, Δσ = {cs[0].params['amplitude']:g} p0, t0/t_s = {cs[0].params['t0_ts']:g}, "
+                 f"{cs[0].params['cycles']} cycles", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    save(fig, out_dir, "timestep")
+    ref, sref = r[0], se[0]
+    worst, noise = 0.0, 0.0
+    for k in range(1, len(cs)):
+        if f[k] <= 0.15 + 1e-12:
+            worst = max(worst, abs(r[k] / ref - 1))
+            noise = max(noise, math.hypot(se[k], sref) / abs(ref))
+    st = PASS if worst <= TOLERANCE else (INCONCLUSIVE if worst <= 2 * noise else FAIL)
+    return [Target("timestep.rate", "rate changes < 3 % for Δt < 0.15 √(m_min/k_n)", st,
+                   ", ".join(f"{a:g}: {fmt(b)}" for a, b in zip(f, r)) +
+                   f"; largest change from Δt = {f[0]:g}: {100 * worst:.1f} % (2 σ: {200 * noise:.1f} %)",
+                   "|r(Δt)/r(Δt_min) − 1| ≤ 3 % for every Δt ≤ 0.15 √(m_min/k_n)",
+                   "the paper's own 3 %; INCONCLUSIVE when the rates' noise is larger", model="lawA-cs",
+                   value=worst)]
