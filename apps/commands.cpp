@@ -19,6 +19,7 @@
 #include "measure/linear_fit.hpp"
 #include "packing/sample.hpp"
 #include "packing/voronoi.hpp"
+#include "signals.hpp"
 
 namespace sprat::app {
 
@@ -81,17 +82,40 @@ void print_preparation(const PreparationReport& r) {
       m.phi, m.coordination, r.kinetic_energy, r.kinetic_threshold);
 }
 
+constexpr const char* kSeriesColumns[] = {
+    "t", "sigma1", "sigma2", "p", "q", "eps_v", "gamma", "phi", "omega", "coordination", "n_s", "kinetic_energy",
+    "E_rot", "E_normal", "E_tangential", "E_walls", "W_walls", "D_damping", "D_sliding", "D_walls", "residual"};
+constexpr const char* kCycleColumns[] = {"N",          "gamma_N",   "eps_N",     "phi_N",     "omega_N",
+                                         "n_s",        "coordination", "W_walls", "D_damping", "D_sliding",
+                                         "D_walls",    "residual"};
+constexpr const char* kTimingColumns[] = {"N", "wall_seconds", "steps", "steps_per_second"};
+
+// timeseries.csv, cycles.csv, timing.csv of a run folder. A resumed run
+// opens nothing until restore() has cut the files back to the checkpoint.
 class RatchetOutput : public CycleObserver {
  public:
-  explicit RatchetOutput(const fs::path& dir)
-      : series_((dir / "timeseries.csv").string(),
-                {"t", "sigma1", "sigma2", "p", "q", "eps_v", "gamma", "phi", "omega", "coordination", "n_s",
-                 "kinetic_energy", "E_rot", "E_normal", "E_tangential", "E_walls", "W_walls", "D_damping", "D_sliding",
-                 "D_walls", "residual"}),
-        cycles_((dir / "cycles.csv").string(),
-                {"N", "gamma_N", "eps_N", "phi_N", "omega_N", "n_s", "coordination", "W_walls", "D_damping",
-                 "D_sliding", "D_walls", "residual"}),
-        timing_((dir / "timing.csv").string(), {"N", "wall_seconds", "steps", "steps_per_second"}) {}
+  enum class Mode { create, resume };
+  RatchetOutput(const fs::path& dir, Mode mode) : dir_(dir) {
+    if (mode == Mode::resume) return;
+    series_ = CsvFile(path("timeseries.csv"), kSeriesColumns);
+    cycles_ = CsvFile(path("cycles.csv"), kCycleColumns);
+    timing_ = CsvFile(path("timing.csv"), kTimingColumns);
+  }
+
+  void save(CheckpointWriter& out) override {
+    out.section("CSVS");
+    for (CsvFile* f : {&series_, &cycles_, &timing_}) {
+      f->sync();
+      out.put(f->bytes());
+    }
+  }
+  void restore(CheckpointReader& in) override {
+    in.section("CSVS");
+    const auto series = in.get<std::uint64_t>(), cycles = in.get<std::uint64_t>(), timing = in.get<std::uint64_t>();
+    series_ = CsvFile::resume(path("timeseries.csv"), kSeriesColumns, series);
+    cycles_ = CsvFile::resume(path("cycles.csv"), kCycleColumns, cycles);
+    timing_ = CsvFile::resume(path("timing.csv"), kTimingColumns, timing);
+  }
 
   void sample(const Measurement& m) override {
     const EnergyLedger& e = m.energy;
@@ -119,6 +143,8 @@ class RatchetOutput : public CycleObserver {
   double steps_per_second() const { return seconds_ > 0 ? static_cast<double>(steps_) / seconds_ : 0.0; }
 
  private:
+  std::string path(const char* name) const { return (dir_ / name).string(); }
+  fs::path dir_;
   CsvFile series_, cycles_, timing_;
   std::vector<CycleRow> rows_;
   double seconds_ = 0;
@@ -135,11 +161,21 @@ void print_cycle_table(const std::vector<CycleRow>& rows) {
   }
 }
 
+CheckpointSettings checkpoint_settings(const Scene& s, const fs::path& dir) {
+  CheckpointSettings c;
+  if (s.output.checkpoint_every > 0) c.run_dir = dir;
+  c.every = s.output.checkpoint_every;
+  c.keep = s.output.checkpoint_keep;
+  c.stop = stop_flag();
+  return c;
+}
+
 // The experiment into `dir`: the resolved scene, the preparation (unless the
 // world holds a prepared sample already) and its result, the cycles.
 std::unique_ptr<RatchetOutput> run_experiment(World& world, const Scene& scene, const fs::path& dir, bool prepare,
                                               const Options& o) {
   fs::create_directories(dir);
+  fs::remove_all(checkpoint_folder(dir));  // a fresh run: checkpoints of an earlier one would mix in
   write_text_file((dir / "scene.toml").string(), write_scene(scene, conventions(scene)));
   if (prepare) {
     const PreparationReport r = prepare_sample(world, scene, progress_line(o.progress));
@@ -147,10 +183,52 @@ std::unique_ptr<RatchetOutput> run_experiment(World& world, const Scene& scene, 
     write_text_file((dir / "prepared.toml").string(), write_scene(snapshot_scene(scene, world)));
     if (!o.quiet) print_preparation(r);
   }
-  auto out = std::make_unique<RatchetOutput>(dir);
-  run_cycles(world, scene, *out, progress_line(o.progress));
+  auto out = std::make_unique<RatchetOutput>(dir, RatchetOutput::Mode::create);
+  const StopOnSignal stop;
+  run_cycles(world, scene, *out, progress_line(o.progress), checkpoint_settings(scene, dir));
   end_progress_line(o.progress);
   return out;
+}
+
+// The newest checkpoint of a run folder that reads back intact, or the one
+// named. A damaged newest one is refused, naming the next older valid one.
+CheckpointReader open_checkpoint(const fs::path& dir, const std::string& named) {
+  if (!named.empty()) return CheckpointReader(named);
+  const std::vector<fs::path> all = list_checkpoints(dir);
+  if (all.empty())
+    throw UsageError(dir.string() + ": no checkpoint in " + checkpoint_folder(dir).string() +
+                     " (the run stopped before cycling began, or ran with [output] checkpoint_every = 0); start it "
+                     "again with --force");
+  try {
+    return CheckpointReader(all.front());
+  } catch (const CheckpointError& e) {
+    for (std::size_t k = 1; k < all.size(); ++k) {
+      try {
+        (void)CheckpointReader(all[k]);
+        throw UsageError(fmt::format("{}\nthe next older valid checkpoint is {}: resume from it with\n  sprat ratchet "
+                                     "--resume {} --checkpoint {}",
+                                     e.what(), all[k].string(), dir.string(), all[k].string()));
+      } catch (const CheckpointError&) {
+      }
+    }
+    throw UsageError(std::string(e.what()) + "\nno older valid checkpoint; start the run again with --force");
+  }
+}
+
+int resume(const Options& o) {
+  const fs::path dir = o.resume;
+  Scene scene = load_scene((dir / "scene.toml").string());
+  if (o.cycles >= 0) scene.loading.cycles = o.cycles;
+  scene.output.dir = dir.string();
+  CheckpointReader checkpoint = open_checkpoint(dir, o.checkpoint);
+  World world = World::from_scene(scene);
+  auto out = std::make_unique<RatchetOutput>(dir, RatchetOutput::Mode::resume);
+  const StopOnSignal stop;
+  if (!o.quiet) std::cout << "resuming from " << checkpoint.path().string() << "\n";
+  resume_cycles(world, scene, *out, checkpoint, progress_line(o.progress), checkpoint_settings(scene, dir));
+  end_progress_line(o.progress);
+  if (!o.quiet) print_cycle_table(out->rows());
+  return 0;
 }
 
 }  // namespace
@@ -162,6 +240,14 @@ int run_guarded(const std::function<int()>& command) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const RunInterrupted& e) {
+    const fs::path dir = e.checkpoint().parent_path().parent_path();
+    std::cerr << "\n" << e.what() << "; checkpoint written: " << e.checkpoint().string()
+              << "\nresume with: sprat ratchet --resume " << dir.string() << "\n";
+    return 128 + e.signal();
+  } catch (const CheckpointError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const InstabilityError& e) {
@@ -179,7 +265,7 @@ int pack(const Options& o) {
   const std::string path = in_output_dir(scene, o.out, "sample.toml");
   refuse_overwrite(path, o.force);
   Scene sample = scene;
-  sample.particles = voronoi_sample(*scene.sample);
+  sample.particles = scene_particles(scene);
   sample.walls.position = enclosing_walls(sample.particles);
   sample.sample.reset();
   (void)World::from_scene(sample);  // validates every polygon before anything is written
@@ -214,6 +300,13 @@ int prepare(const Options& o) {
 }
 
 int ratchet(const Options& o) {
+  if (!o.resume.empty()) {
+    if (!o.scene.empty() || !o.sample.empty() || !o.out.empty() || o.force)
+      throw UsageError("--resume DIR takes the scene from DIR/scene.toml: give no SCENE, --sample, --out or --force");
+    return resume(o);
+  }
+  if (!o.checkpoint.empty()) throw UsageError("--checkpoint FILE goes with --resume DIR");
+  if (o.scene.empty()) throw UsageError("`sprat ratchet` needs a SCENE file (or --resume DIR)");
   Scene scene = load_scene(o.scene);
   if (o.cycles >= 0) scene.loading.cycles = o.cycles;
   if (!o.out.empty()) scene.output.dir = o.out;

@@ -8,6 +8,7 @@ namespace sprat::app {
 
 struct Options {
   std::string scene, sample, out;
+  std::string resume, checkpoint;  // `sprat ratchet --resume DIR [--checkpoint FILE]`
   int cycles = -1;  // < 0: keep the scene's value
   double max_time = 1.0;
   bool json = false;

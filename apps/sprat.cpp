@@ -25,7 +25,9 @@ int main(int argc, char** argv) {
   prepare->add_flag("--force", opt.force, "overwrite an existing file");
 
   auto* ratchet = app.add_subcommand("ratchet", "prepare (or load) a sample and apply the load cycles");
-  ratchet->add_option("scene", opt.scene, "scene file (TOML)")->required();
+  ratchet->add_option("scene", opt.scene, "scene file (TOML)");
+  ratchet->add_option("--resume", opt.resume, "continue the run in this output folder from its newest valid checkpoint");
+  ratchet->add_option("--checkpoint", opt.checkpoint, "with --resume: this checkpoint file instead of the newest");
   ratchet->add_option("--sample", opt.sample, "prepared sample from `sprat prepare` (skips preparation)");
   ratchet->add_option("--cycles", opt.cycles, "override [loading] cycles")->check(CLI::NonNegativeNumber);
   ratchet->add_option("--out", opt.out, "override [output] dir");

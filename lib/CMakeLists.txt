@@ -15,6 +15,7 @@ add_library(sprat_core STATIC
   integrators/cvode.cpp
   io/scene.cpp
   io/csv.cpp
+  io/checkpoint.cpp
 )
 target_include_directories(sprat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sprat_core
@@ -25,6 +26,7 @@ add_library(sprat_lib STATIC
   packing/sample.cpp
   world/world.cpp
   world/adaptive_step.cpp
+  world/world_checkpoint.cpp
   loading/protocol.cpp
   loading/collision.cpp
   measure/measurements.cpp

@@ -39,3 +39,9 @@ sprat_test(test_cvode)
 sprat_test(test_threads)
 target_link_libraries(test_threads PRIVATE OpenMP::OpenMP_CXX)
 target_compile_definitions(test_cvode PRIVATE SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+sprat_test(test_checkpoint)
+# Checkpoints end to end with the real binary: runs killed (SIGKILL) at random
+# moments and resumed give byte-identical results, for both laws × gear5,
+# verlet, cvode_adams; signals, damaged checkpoints, a full disk.
+add_test(NAME kill_and_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.py $<TARGET_FILE:sprat>
+         ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume)

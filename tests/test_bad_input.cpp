@@ -321,7 +321,7 @@ TEST(BadParticles, GeometryErrorsNameFileLineAndParticle) {
 }
 
 // A [sample] whose sweep radius erodes a Voronoi cell away names the key and
-// the fix (its table has no line: the cells are generated).
+// the fix; from a scene file, also the file and the radius key's line.
 TEST(BadParticles, SampleRadiusThatErodesCellsAway) {
   SampleSettings s;
   s.cells_x = s.cells_y = 3;
@@ -335,6 +335,8 @@ TEST(BadParticles, SampleRadiusThatErodesCellsAway) {
     EXPECT_TRUE(contains(m, "[sample] radius = 0.006 erodes Voronoi cell")) << m;
     EXPECT_TRUE(contains(m, "use a smaller radius")) << m;
   }
+  expect_scene_error("[contact]\nlaw = \"spheropolygon\"\n\n[sample]\ncells_x = 3\ncells_y = 3\nradius = 0.006\n", 7,
+                     {"[sample] radius = 0.006 erodes Voronoi cell", "use a smaller radius"});
 }
 
 // --- scene-file rejections not covered by test_scene.cpp --------------------

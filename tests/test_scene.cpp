@@ -67,6 +67,8 @@ TEST(Scene, DefaultsAreTable1) {
   EXPECT_FALSE(s.walls.position.has_value());
   EXPECT_EQ(s.output.dir, "out/run");
   EXPECT_EQ(s.output.every, 1000);
+  EXPECT_EQ(s.output.checkpoint_every, 10);
+  EXPECT_EQ(s.output.checkpoint_keep, 2);
   EXPECT_TRUE(s.contacts.empty());
 }
 
@@ -194,6 +196,8 @@ TEST(SceneErrors, OutOfRange) {
   expect_error("[loading]\ncycles = -1\n", 2, {"loading.cycles: must be ≥ 0"});
   expect_error("[loading]\namplitude = 1.5\n", 2, {"loading.amplitude: must be ≤ 1", "decrease", "got 1.5"});
   expect_error("[output]\nevery = 0\n", 2, {"output.every: must be ≥ 1, got 0"});
+  expect_error("[output]\ncheckpoint_every = -1\n", 2, {"output.checkpoint_every: must be ≥ 0, got -1"});
+  expect_error("[output]\ncheckpoint_keep = 0\n", 2, {"output.checkpoint_keep: must be ≥ 1, got 0"});
   expect_error("[output]\ndir = \"\"\n", 2, {"output.dir: must not be empty"});
   expect_error("[[particle]]\nvertices = [[0, 0]]\nradius = -0.1\n", 3, {"particle[0].radius: must be ≥ 0"});
   expect_error("[[particle]]\nvertices = [[0, 0], [1, 0], [0, 1]]\n[[contact_spring]]\ni = 0\nj = 0\n", 5,
@@ -329,6 +333,8 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.loading.mode, b.loading.mode);
   EXPECT_EQ(a.output.dir, b.output.dir);
   EXPECT_EQ(a.output.every, b.output.every);
+  EXPECT_EQ(a.output.checkpoint_every, b.output.checkpoint_every);
+  EXPECT_EQ(a.output.checkpoint_keep, b.output.checkpoint_keep);
   ASSERT_EQ(a.contacts.size(), b.contacts.size());
   for (std::size_t k = 0; k < a.contacts.size(); ++k) {
     EXPECT_EQ(a.contacts[k].i, b.contacts[k].i);
@@ -430,6 +436,8 @@ Scene random_scene(Rng& r) {
   s.loading.cycles = r.integer(0, std::numeric_limits<int>::max());
   s.output.dir = r.pick({"out/run", "a \"quoted\" dir", "back\\slash\ttab", "ünïcødé/σ₂", "x\x01y"});
   s.output.every = r.integer(1, 100000);
+  s.output.checkpoint_every = r.integer(0, 1000);
+  s.output.checkpoint_keep = r.integer(1, 10);
   return s;
 }
 

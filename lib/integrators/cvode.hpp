@@ -21,6 +21,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct CvodeSettings {
   bool bdf = false;   // false: Adams + fixed point; true: BDF + Newton–GMRES
   double rtol = 1e-8;
@@ -44,6 +47,12 @@ struct NoHistory {
   void resize(std::size_t n) { n_ = n; }
   std::size_t size() const { return n_; }
   void clear(std::size_t) {}
+  // Checkpoints: nothing to keep. CVODE's own history (its Nordsieck array,
+  // step and order) is not reachable through its API, so a checkpoint
+  // restarts the solver — in the run that writes it as in the run that
+  // resumes from it (World::prepare_checkpoint).
+  void save(CheckpointWriter&) const {}
+  void restore(CheckpointReader&) {}
 
  private:
   std::size_t n_ = 0;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "io/checkpoint.hpp"
+
 namespace sprat {
 
 void GearHistory::resize(std::size_t n) {
@@ -46,7 +48,7 @@ void check_sizes(std::size_t nx, std::size_t nv, const GearHistory& h) {
 template <int Q>
 void predict_impl(std::size_t n, double dt, double* __restrict x, double* __restrict v,
                   double* __restrict r2, double* __restrict r3, double* __restrict r4,
-                  double* __restrict r5) {
+                  const double* __restrict r5) {  // r5 is only read: the top derivative is constant in the predictor
   const double inv_dt = 1.0 / dt;
   if constexpr (Q == 6) {
     for (std::size_t i = 0; i < n; ++i) {
@@ -153,6 +155,15 @@ void GearPredictorCorrector::start(std::span<const double> a, std::span<const do
   start(a, h);
   const double dt3_6 = dt_ * dt_ * dt_ / 6.0;
   for (std::size_t i = 0; i < a.size(); ++i) h.r[1][i] = dt3_6 * jerk[i];
+}
+
+
+void GearHistory::save(CheckpointWriter& out) const {
+  for (const auto& rk : r) out.put(rk);
+}
+
+void GearHistory::restore(CheckpointReader& in) {
+  for (auto& rk : r) in.get_exact(std::span(rk), "stored Gear derivatives");
 }
 
 }  // namespace sprat

@@ -24,6 +24,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct GearSettings {
   int values = 6;                     // 6: fifth order ("gear5"), 5: fourth order ("gear4")
   bool velocity_dependent_forces = true;
@@ -40,6 +43,8 @@ struct GearHistory {
     for (auto& rk : r)
       if (i < rk.size()) rk[i] = 0.0;
   }
+  void save(CheckpointWriter& out) const;  // checkpoints: every stored derivative
+  void restore(CheckpointReader& in);
 };
 
 class GearPredictorCorrector {

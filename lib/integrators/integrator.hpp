@@ -32,6 +32,7 @@
 #include <variant>
 
 #include "integrators/cvode.hpp"
+#include "io/checkpoint.hpp"
 #include "integrators/gear.hpp"
 #include "integrators/verlet.hpp"
 
@@ -131,6 +132,25 @@ class Integrator {
   // Forgets the motion stored for entry i of block b (a held degree of freedom).
   void clear(Block b, std::size_t i) {
     std::visit([&](auto& s) { s.history[index(b)].clear(i); }, state_);
+  }
+
+  // Checkpoints: the scheme (which must be the same on restore), Δt and the
+  // history of every block.
+  void save(CheckpointWriter& out) const {
+    out.section("INTG");
+    out.put<std::uint64_t>(state_.index());
+    out.put(dt_);
+    std::visit([&](const auto& s) {
+      for (const auto& h : s.history) h.save(out);
+    }, state_);
+  }
+  void restore(CheckpointReader& in) {
+    in.section("INTG");
+    if (in.get<std::uint64_t>() != state_.index() || in.get<double>() != dt_)
+      in.fail("it was written with another integrator scheme or time step than the run's scene");
+    std::visit([&](auto& s) {
+      for (auto& h : s.history) h.restore(in);
+    }, state_);
   }
 
   // The method in use, e.g. holds<VelocityVerlet>().

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "io/checkpoint.hpp"
+
 namespace sprat {
 
 namespace {
@@ -55,5 +57,9 @@ void VelocityVerlet::start(std::span<const double> a, VerletHistory& h) const {
   h.a.resize(a.size());
   std::copy(a.begin(), a.end(), h.a.begin());
 }
+
+
+void VerletHistory::save(CheckpointWriter& out) const { out.put(a); }
+void VerletHistory::restore(CheckpointReader& in) { in.get_exact(std::span(a), "stored Verlet accelerations"); }
 
 }  // namespace sprat

@@ -22,6 +22,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // Per block of degrees of freedom: the accelerations of the last force
 // evaluation (the first half kick of the next step uses them).
 struct VerletHistory {
@@ -32,6 +35,8 @@ struct VerletHistory {
   void clear(std::size_t i) {
     if (i < a.size()) a[i] = 0.0;
   }
+  void save(CheckpointWriter& out) const;  // checkpoints: the stored accelerations
+  void restore(CheckpointReader& in);
 };
 
 class VelocityVerlet {

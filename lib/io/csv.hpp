@@ -2,7 +2,9 @@
 // CSV files of results. Numbers are written in the shortest form that reads
 // back to the same double, so equal runs give byte-identical files.
 #include <cstdio>
+#include <cstdint>
 #include <initializer_list>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -19,6 +21,11 @@ class CsvFile {
  public:
   CsvFile() = default;
   CsvFile(const std::string& path, std::initializer_list<const char*> columns);
+  CsvFile(const std::string& path, std::span<const char* const> columns);
+  // Continues a file written by an earlier run (a resume): checks its header,
+  // cuts it back to `bytes` (where a checkpoint recorded its end) and appends.
+  // IoError if the file is missing, has other columns or is shorter.
+  static CsvFile resume(const std::string& path, std::span<const char* const> columns, std::uint64_t bytes);
   ~CsvFile();
   CsvFile(CsvFile&& o) noexcept;
   CsvFile& operator=(CsvFile&& o) noexcept;
@@ -28,7 +35,12 @@ class CsvFile {
   void row(std::initializer_list<double> values);
   // A row whose first column is text (written as is: no commas or quotes).
   void row(std::string_view label, std::initializer_list<double> values);
-  void flush();  // throws IoError naming the file when the disk refuses
+  // Throw IoError naming the file when the disk refuses. After a failure the
+  // file is cut back to its end at the last successful flush, so it never
+  // ends in half a row.
+  void flush();
+  void sync();  // flush, then fsync: the rows are on disk
+  std::uint64_t bytes() const { return good_bytes_; }  // size at the last successful flush
   const std::string& path() const { return path_; }
 
  private:
@@ -36,6 +48,8 @@ class CsvFile {
   std::string path_;
   std::size_t columns_ = 0;
   std::string line_;
+  std::uint64_t good_bytes_ = 0;
+  [[noreturn]] void fail(const char* what);
 };
 
 }  // namespace sprat

@@ -49,7 +49,12 @@ void write_text_file(const std::string& path, const std::string& text) {
     if (!f) throw IoError(path + ": cannot write: " + std::strerror(errno));
     f << text;
     f.flush();
-    if (!f) throw IoError(path + ": write failed: " + std::strerror(errno));
+    if (!f) {
+      const std::string reason = std::strerror(errno);
+      f.close();
+      std::remove(tmp.c_str());  // no half-written file is left behind
+      throw IoError(path + ": write failed: " + reason);
+    }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw IoError(path + ": cannot rename: " + std::strerror(errno));
 }

@@ -148,6 +148,10 @@ class TableReader {
 
   const Context& ctx() const { return ctx_; }
   int line() const { return line_of(t_); }
+  int key_line(std::string_view key) const {  // of the key if present, else of the table
+    const toml::node* n = t_.get(key);
+    return n ? line_of(*n) : line();
+  }
   std::string name(std::string_view key) const { return fmt::format("{}.{}", path_, key); }
 
   // Registers key as known and returns its node, if present.
@@ -254,6 +258,7 @@ void read_sample(TableReader& r, SampleSettings& s) {
   r.number("cell_size", s.cell_size, gt(0));
   r.integer("seed", s.seed);
   r.number("radius", s.radius, ge(0));
+  s.line = r.key_line("radius");
   r.number("jitter", s.jitter, in(0, 1));
   r.number("spacing", s.spacing, ge(1));
 }
@@ -353,6 +358,8 @@ void read_compare(TableReader& r, CompareSettings& c) {
 void read_output(TableReader& r, OutputSettings& o) {
   r.string("dir", o.dir, /*non_empty=*/true);
   r.integer("every", o.every, 1);
+  r.integer("checkpoint_every", o.checkpoint_every, 0);
+  r.integer("checkpoint_keep", o.checkpoint_keep, 1);
 }
 
 // Reads [[name]] (a non-empty array of tables), calling read(reader) per entry.
@@ -612,6 +619,8 @@ std::string write_scene(const Scene& s, const std::string& extra_comment) {
   o += "\n[output]\n";
   o += fmt::format("dir = {}\n", fmt_string(s.output.dir));
   o += fmt::format("every = {}\n", s.output.every);
+  o += fmt::format("checkpoint_every = {}\n", s.output.checkpoint_every);
+  o += fmt::format("checkpoint_keep = {}\n", s.output.checkpoint_keep);
 
   o += "\n[compare]\nmodels = [";
   for (std::size_t k = 0; k < s.compare.models.size(); ++k) o += (k ? ", " : "") + fmt_string(s.compare.models[k]);

@@ -51,6 +51,7 @@ struct SampleSettings {
   double radius = 0.0;      // sweep radius (spheropolygons, law B; cells eroded by it)
   double jitter = 1.0;      // generator spread inside its lattice cell, 0..1
   double spacing = 1.05;    // cell centroids scaled apart by this factor (> 1: no overlap)
+  int line = 0;             // source line of the radius key (else of the table), for messages
 };
 
 struct ParticleSpec {
@@ -99,6 +100,8 @@ struct LoadingSettings {
 struct OutputSettings {
   std::string dir = "out/run";
   int every = 1000;  // steps between time-series rows
+  int checkpoint_every = 10;  // cycles between checkpoints (0: none at all)
+  int checkpoint_keep = 2;    // newest checkpoints kept
 };
 
 // `sprat compare`: the model configurations run on the same sample.

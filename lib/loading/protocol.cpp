@@ -1,11 +1,14 @@
 #include "loading/protocol.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
 
 #include <fmt/format.h>
+
+#include "io/csv.hpp"
 
 namespace sprat {
 
@@ -114,47 +117,160 @@ void perturb_positions(Particles& p, double size, std::uint64_t seed) {
 }
 }  // namespace
 
-void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress) {
-  const LoadingSettings& l = scene.loading;
-  const double dt = world.dt();
-  const std::uint64_t per_cycle = std::max<std::uint64_t>(1, steps_for(2 * l.period, dt));
-  const auto every = static_cast<std::uint64_t>(scene.output.every);
-  if (l.perturbation > 0) perturb_positions(world.particles(), l.perturbation * length_scale(scene, world.particles()),
-                                            l.perturbation_seed);
-  const StrainReference ref = make_strain_reference(world, 10.0 * length_scale(scene, world.particles()));
-  Walls& W = world.walls();
-  W.hold_all(false);
-  world.set_gravity(Vec2::Zero());
-  W.set_stress(l.p0, l.p0);
-  const std::uint64_t step_start = world.steps();
-  const EnergyLedger ledger_start = energy_ledger(world);
-  // Rows carry the time and the energy flows since the first cycle began.
-  const auto sample = [&] {
-    Measurement m = measure(world, ref);
-    m.time = static_cast<double>(world.steps() - step_start) * dt;
-    m.energy = m.energy.since(ledger_start);
-    return m;
-  };
-  const auto start = Clock::now();
-  std::uint64_t k = 0;
-  EnergyLedger cycle_ledger = energy_ledger(world).since(ledger_start);
-  for (int c = 1; c <= l.cycles; ++c) {
-    const auto cycle_start = Clock::now();
-    for (std::uint64_t s = 0; s < per_cycle; ++s, ++k) {
+RunInterrupted::RunInterrupted(int signal, std::filesystem::path checkpoint, std::uint64_t step, int cycle)
+    : std::runtime_error(fmt::format("stopped by signal {} at step {} (cycle {})", signal, step, cycle)),
+      signal_(signal),
+      checkpoint_(std::move(checkpoint)) {}
+
+namespace {
+
+// The cycling phase as a resumable loop. Its state between two steps is the
+// world, the strain reference, the ledger at the start of cycling and of the
+// current cycle, and the step count k since cycling began: exactly what a
+// checkpoint holds, next to the world and the output cursors.
+class CyclicRun {
+ public:
+  CyclicRun(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress,
+            const CheckpointSettings& checkpoints)
+      : world_(world), scene_(scene), observer_(observer), progress_(progress), checkpoints_(checkpoints),
+        dt_(world.dt()),
+        per_cycle_(std::max<std::uint64_t>(1, steps_for(2 * scene.loading.period, dt_))),
+        every_(static_cast<std::uint64_t>(scene.output.every)) {}
+
+  // A fresh run: perturbation, strain reference, walls released, gravity off.
+  void begin() {
+    const LoadingSettings& l = scene_.loading;
+    if (l.perturbation > 0)
+      perturb_positions(world_.particles(), l.perturbation * length_scale(scene_, world_.particles()),
+                        l.perturbation_seed);
+    ref_ = make_strain_reference(world_, 10.0 * length_scale(scene_, world_.particles()));
+    Walls& W = world_.walls();
+    W.hold_all(false);
+    world_.set_gravity(Vec2::Zero());
+    W.set_stress(l.p0, l.p0);
+    step_start_ = world_.steps();
+    ledger_start_ = energy_ledger(world_);
+    cycle_ledger_ = energy_ledger(world_).since(ledger_start_);
+    if (enabled()) write_checkpoint();
+  }
+
+  void restore(CheckpointReader& in) {
+    world_.restore(in);
+    in.section("RUNS");
+    in.get(ref_.position), in.get(ref_.rve);
+    in.get(step_start_), in.get(k_), in.get(ledger_start_), in.get(cycle_ledger_), in.get(cycle_seconds_);
+    if (in.get<std::uint64_t>() != per_cycle_) in.fail("its cycle length (steps per cycle) differs from the scene's");
+    observer_.restore(in);
+  }
+
+  // A file the run cannot write (disk full, folder gone) stops it: one more
+  // checkpoint is attempted (it succeeds only if the output can still be
+  // made durable), and the message says where to resume from.
+  void run() {
+    try {
+      loop();
+    } catch (const IoError& e) {
+      if (!enabled()) throw;
+      std::string outcome;
+      try {
+        outcome = "checkpoint written: " + write_checkpoint().string();
+      } catch (const std::exception& again) {
+        const auto newest = list_checkpoints(checkpoints_.run_dir);
+        outcome = fmt::format("no new checkpoint ({}); {}", again.what(),
+                              newest.empty() ? std::string("no checkpoint to resume from")
+                                             : "the newest checkpoint is " + newest.front().string());
+      }
+      throw IoError(fmt::format("{}\nthe run stopped at step {}; {}; after fixing the cause: sprat ratchet --resume {}",
+                                e.what(), world_.steps(), outcome, checkpoints_.run_dir.string()));
+    }
+  }
+
+ private:
+  void loop() {
+    const std::uint64_t total = per_cycle_ * static_cast<std::uint64_t>(std::max(0, scene_.loading.cycles));
+    Walls& W = world_.walls();
+    const auto start = Clock::now();
+    const std::uint64_t k_start = k_;
+    auto cycle_start = Clock::now();
+    while (k_ < total) {
+      const int c = static_cast<int>(k_ / per_cycle_) + 1;
       // Forces are evaluated at the end of the step: load at t + Δt.
-      W.set_stress(l.p0, cyclic_sigma2(l, static_cast<double>(k + 1) * dt));
-      world.step();
-      if ((k + 1) % every == 0) observer.sample(sample());
-      if (progress && (k + 1) % kProgressEvery == 0) {
-        const double total = static_cast<double>(per_cycle) * l.cycles;
-        progress({"cycle", static_cast<double>(k + 1) / total, c, l.cycles,
-                  static_cast<double>(k + 1) / seconds_since(start)});
+      W.set_stress(scene_.loading.p0, cyclic_sigma2(scene_.loading, static_cast<double>(k_ + 1) * dt_));
+      world_.step();
+      ++k_;
+      if (k_ % every_ == 0) observer_.sample(sample());
+      if (progress_ && k_ % kProgressEvery == 0)
+        progress_({"cycle", static_cast<double>(k_) / static_cast<double>(total), c, scene_.loading.cycles,
+                   static_cast<double>(k_ - k_start) / seconds_since(start)});
+      if (k_ % per_cycle_ == 0) {
+        const Measurement end = sample();
+        observer_.cycle_done({c, end, cycle_ledger_}, cycle_seconds_ + seconds_since(cycle_start), per_cycle_);
+        cycle_ledger_ = end.energy;
+        cycle_seconds_ = 0;
+        cycle_start = Clock::now();
+        if (enabled() && checkpoints_.every > 0 && c % checkpoints_.every == 0) write_checkpoint();
+      }
+      if (enabled() && checkpoints_.stop && *checkpoints_.stop != 0) {
+        cycle_seconds_ += seconds_since(cycle_start);
+        throw RunInterrupted(*checkpoints_.stop, write_checkpoint(), world_.steps(), c);
       }
     }
-    const Measurement end = sample();
-    observer.cycle_done({c, end, cycle_ledger}, seconds_since(cycle_start), per_cycle);
-    cycle_ledger = end.energy;
   }
+
+  bool enabled() const { return !checkpoints_.run_dir.empty(); }
+
+  // Rows carry the time and the energy flows since the first cycle began.
+  Measurement sample() const {
+    Measurement m = measure(world_, ref_);
+    m.time = static_cast<double>(world_.steps() - step_start_) * dt_;
+    m.energy = m.energy.since(ledger_start_);
+    return m;
+  }
+
+  std::filesystem::path write_checkpoint() {
+    world_.prepare_checkpoint();
+    CheckpointWriter out;
+    world_.save(out);
+    out.section("RUNS");
+    out.put(ref_.position), out.put(ref_.rve);
+    out.put(step_start_), out.put(k_), out.put(ledger_start_), out.put(cycle_ledger_), out.put(cycle_seconds_);
+    out.put(per_cycle_);
+    observer_.save(out);  // after the state: the files are durable before the checkpoint names their sizes
+    std::filesystem::create_directories(checkpoint_folder(checkpoints_.run_dir));
+    std::filesystem::path path = checkpoint_path(checkpoints_.run_dir, world_.steps());
+    out.commit(path);
+    prune_checkpoints(checkpoints_.run_dir, checkpoints_.keep);
+    return path;
+  }
+
+  World& world_;
+  const Scene& scene_;
+  CycleObserver& observer_;
+  const ProgressFn& progress_;
+  const CheckpointSettings& checkpoints_;
+  const double dt_;
+  const std::uint64_t per_cycle_, every_;
+  StrainReference ref_;
+  std::uint64_t step_start_ = 0;
+  std::uint64_t k_ = 0;  // steps since cycling began
+  EnergyLedger ledger_start_, cycle_ledger_;
+  double cycle_seconds_ = 0;  // wall time of the current cycle before a resume (timing.csv)
+};
+
+}  // namespace
+
+void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress,
+                const CheckpointSettings& checkpoints) {
+  CyclicRun run(world, scene, observer, progress, checkpoints);
+  run.begin();
+  run.run();
+}
+
+void resume_cycles(World& world, const Scene& scene, CycleObserver& observer, CheckpointReader& checkpoint,
+                   const ProgressFn& progress, const CheckpointSettings& checkpoints) {
+  CyclicRun run(world, scene, observer, progress, checkpoints);
+  run.restore(checkpoint);
+  run.run();
 }
 
 }  // namespace sprat

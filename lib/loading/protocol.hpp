@@ -2,10 +2,14 @@
 // The paper's loading protocol (section 3): gravity deposition, isotropic
 // compression to p0, relaxation until the kinetic energy has vanished,
 // gravity off; then stress cycles on the horizontal walls.
+#include <csignal>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
+#include "io/checkpoint.hpp"
 #include "measure/measurements.hpp"
 #include "world/world.hpp"
 
@@ -51,11 +55,44 @@ class CycleObserver {
   virtual ~CycleObserver() = default;
   virtual void sample(const Measurement&) {}
   virtual void cycle_done(const CycleRow&, double wall_seconds, std::uint64_t steps) { (void)wall_seconds, (void)steps; }
+  // Checkpoints: save() makes what was written so far durable and records
+  // where each file ends; restore() (on resume, instead of creating the
+  // files) cuts them back to those sizes and appends from there, so the
+  // resumed run's rows follow without gap or duplicate.
+  virtual void save(CheckpointWriter&) {}
+  virtual void restore(CheckpointReader&) {}
+};
+
+// Checkpoints of a cyclic run: one when cycling starts, one every `every`
+// cycles, and one when *stop becomes non-zero (a signal handler sets it to
+// the signal's number), after which run_cycles throws RunInterrupted.
+struct CheckpointSettings {
+  std::filesystem::path run_dir;  // empty: no checkpoints at all
+  int every = 10;                 // cycles between checkpoints (0: only the first and on stop)
+  int keep = 2;                   // newest checkpoints kept (the previous one survives until the next is complete)
+  const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+class RunInterrupted : public std::runtime_error {
+ public:
+  RunInterrupted(int signal, std::filesystem::path checkpoint, std::uint64_t step, int cycle);
+  int signal() const { return signal_; }
+  const std::filesystem::path& checkpoint() const { return checkpoint_; }
+
+ private:
+  int signal_;
+  std::filesystem::path checkpoint_;
 };
 
 // Runs loading.cycles cycles; the RVE reference is the state at the start.
 // Time-series rows every output.every steps.
-void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress = {});
+void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress = {},
+                const CheckpointSettings& checkpoints = {});
+// Continues a run from a checkpoint that run_cycles wrote. world: built from
+// the run's scene (CheckpointError if the checkpoint does not fit it);
+// scene.loading.cycles may be larger than the original run's.
+void resume_cycles(World& world, const Scene& scene, CycleObserver& observer, CheckpointReader& checkpoint,
+                   const ProgressFn& progress = {}, const CheckpointSettings& checkpoints = {});
 
 // Typical length ℓ: the sample's cell size, or √(mean particle area).
 double length_scale(const Scene& scene, const Particles& particles);

@@ -72,6 +72,15 @@ std::vector<ParticleSpec> voronoi_sample(const SampleSettings& s) {
   return out;
 }
 
+std::vector<ParticleSpec> scene_particles(const Scene& scene) {
+  if (!scene.particles.empty() || !scene.sample) return scene.particles;
+  try {
+    return voronoi_sample(*scene.sample);
+  } catch (const SceneError& e) {
+    throw SceneError(fmt::format("{}:{}: {}", scene.source, scene.sample->line, e.what()));
+  }
+}
+
 std::array<double, 4> enclosing_walls(const std::vector<ParticleSpec>& particles, double margin) {
   double lo_x = std::numeric_limits<double>::infinity(), lo_y = lo_x;
   double hi_x = -lo_x, hi_y = -lo_x;

@@ -19,6 +19,9 @@ namespace sprat {
 // morphological opening, contained in the cell), so the same cell shapes
 // exist for both laws. A cell that erodes away is a SceneError.
 std::vector<ParticleSpec> voronoi_sample(const SampleSettings& s);
+// The scene's particles: its [[particle]] entries, else its [sample]'s, a
+// SceneError then naming the scene file and the line of the radius key.
+std::vector<ParticleSpec> scene_particles(const Scene& scene);
 
 // {left, right, bottom, top} of a box around all vertices with a margin of
 // `margin` × the mean equal-area diameter.

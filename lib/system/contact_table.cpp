@@ -1,5 +1,7 @@
 #include "system/contact_table.hpp"
 
+#include "io/checkpoint.hpp"
+
 namespace sprat {
 
 void ContactTable::rebuild(const std::vector<ParticlePair>& candidates) {
@@ -14,6 +16,18 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates) {
     scratch_.push_back(e);
   }
   pairs_.swap(scratch_);
+}
+
+void ContactTable::save(CheckpointWriter& out) const {
+  out.section("CONT");
+  out.put(pairs_), out.put(wall_), out.put(walls_);
+}
+
+void ContactTable::restore(CheckpointReader& in) {
+  in.section("CONT");
+  const std::size_t wall_entries = wall_.size();
+  in.get(pairs_), in.get(wall_), in.get(walls_);
+  if (wall_.size() != wall_entries) in.fail("its particle–wall contact table does not fit the run's scene");
 }
 
 }  // namespace sprat

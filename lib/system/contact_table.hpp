@@ -13,6 +13,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // The tangential history of one contact point of a pair. A law with one
 // point per pair (law A) uses feature 0; a law with several (law B: one per
 // vertex–edge pair) names each point by a feature key of its own.
@@ -58,6 +61,10 @@ class ContactTable {
     wall_.assign(particles * static_cast<std::size_t>(walls), {});
     walls_ = walls;
   }
+
+  // Checkpoints: every entry with its springs, byte for byte.
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
 
   std::span<PairContact> pairs() { return pairs_; }
   std::span<const PairContact> pairs() const { return pairs_; }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "io/checkpoint.hpp"
+
 namespace sprat {
 
 // Both shapes give their mass properties about their own centroid, which
@@ -70,6 +72,34 @@ double Particles::mean_mass() const {
   double m = 0;
   for (double x : mass_) m += x;
   return mass_.empty() ? 0.0 : m / static_cast<double>(mass_.size());
+}
+
+void Particles::save(CheckpointWriter& out) const {
+  out.section("PART");
+  out.put<std::uint64_t>(shape_fingerprint());
+  out.put(position), out.put(velocity), out.put(force);
+  out.put(angle), out.put(angular_velocity), out.put(torque);
+}
+
+void Particles::restore(CheckpointReader& in) {
+  in.section("PART");
+  if (in.get<std::uint64_t>() != shape_fingerprint())
+    in.fail("its particles' shapes or masses differ from those of the run's scene");
+  in.get_exact(std::span(position), "particles"), in.get_exact(std::span(velocity), "particles");
+  in.get_exact(std::span(force), "particles");
+  in.get_exact(std::span(angle), "particles"), in.get_exact(std::span(angular_velocity), "particles");
+  in.get_exact(std::span(torque), "particles");
+  update_world_vertices();
+}
+
+std::uint64_t Particles::shape_fingerprint() const {
+  auto bytes = [](const auto& v) {
+    return std::span(reinterpret_cast<const unsigned char*>(v.data()), v.size() * sizeof(v[0]));
+  };
+  std::uint64_t h = fnv1a(bytes(mass_));
+  h = fnv1a(bytes(inertia_), h);
+  h = fnv1a(bytes(sweep_radius_), h);
+  return fnv1a(bytes(body_vertices_), h);
 }
 
 }  // namespace sprat

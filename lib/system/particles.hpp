@@ -12,6 +12,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 class Particles {
  public:
   // Adds a rigid polygon of areal density `density` (kg/m²) at rest at its
@@ -52,6 +55,12 @@ class Particles {
   std::span<double> translation_velocity() { return {velocity.data()->data(), 2 * size()}; }
   std::span<double> rotation() { return angle; }
   std::span<double> rotation_velocity() { return angular_velocity; }
+
+  // Checkpoints: the kinematic state (shapes and masses come from the scene;
+  // shape_fingerprint() tells whether they are the same).
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
+  std::uint64_t shape_fingerprint() const;
 
   double kinetic_energy() const;
   double total_area() const;

@@ -1,5 +1,7 @@
 #include "system/walls.hpp"
 
+#include "io/checkpoint.hpp"
+
 namespace sprat {
 
 Walls::Walls(std::array<double, 4> p, double wall_mass, double gamma_b)
@@ -41,6 +43,18 @@ double Walls::applied_force(int w) const {
 void Walls::finish_forces() {
   for (int w = 0; w < kWallCount; ++w)
     acceleration[w] = fixed[w] ? 0.0 : (force[w] + applied_force(w)) / mass_ - gamma_b_ * velocity[w];
+}
+
+void Walls::save(CheckpointWriter& out) const {
+  out.section("WALL");
+  out.put(position), out.put(velocity), out.put(force), out.put(acceleration), out.put(fixed);
+  out.put(initial_), out.put(mass_), out.put(gamma_b_), out.put(sigma1_), out.put(sigma2_);
+}
+
+void Walls::restore(CheckpointReader& in) {
+  in.section("WALL");
+  in.get(position), in.get(velocity), in.get(force), in.get(acceleration), in.get(fixed);
+  in.get(initial_), in.get(mass_), in.get(gamma_b_), in.get(sigma1_), in.get(sigma2_);
 }
 
 }  // namespace sprat

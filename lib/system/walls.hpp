@@ -11,6 +11,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 enum WallId : int { kLeft = 0, kRight = 1, kBottom = 2, kTop = 3 };
 inline constexpr int kWallCount = 4;
 
@@ -53,6 +56,9 @@ class Walls {
   // After `force` holds the contact forces along each axis: adds the applied
   // load and damping and sets `acceleration` (zero for fixed walls).
   void finish_forces();
+
+  void save(CheckpointWriter& out) const;  // the whole state, for checkpoints
+  void restore(CheckpointReader& in);
 
   std::span<double> positions() { return position; }
   std::span<double> velocities() { return velocity; }

@@ -27,7 +27,7 @@ ContactSettings with_friction(ContactSettings c, double mu) {
 World::World(Particles particles, std::optional<Walls> walls, const ContactSettings& contact, double wall_mu,
              Integrator integrator)
     : particles_(std::move(particles)),
-      walls_(std::move(walls)),
+      walls_(walls),  // trivially copyable: nothing to move
       law_(make_contact_law(contact)),
       wall_law_(make_contact_law(with_friction(contact, wall_mu))),
       integrator_(std::move(integrator)) {
@@ -49,7 +49,7 @@ double resolve_time_step(const Scene& scene, const Particles& particles) {
 }
 
 World World::from_scene(const Scene& scene) {
-  const std::vector<ParticleSpec> specs = scene.particles.empty() ? voronoi_sample(*scene.sample) : scene.particles;
+  const std::vector<ParticleSpec> specs = scene_particles(scene);
   Particles particles;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const ParticleSpec& s = specs[k];
@@ -85,7 +85,7 @@ World World::from_scene(const Scene& scene) {
   } catch (const std::invalid_argument& e) {
     throw SceneError(scene.source + ": integrator.scheme: " + e.what());
   }
-  World world(std::move(particles), std::move(walls), scene.contact, scene.walls.mu, std::move(*integrator));
+  World world(std::move(particles), walls, scene.contact, scene.walls.mu, std::move(*integrator));
   if (scene.gravity.enabled) world.set_gravity(scene.gravity.g);
   // Stored springs (prepared samples). A spring whose pair is not a candidate
   // any more belongs to a contact that no longer exists: it is dropped.
@@ -193,7 +193,10 @@ void World::predict() {
 
 void World::update_neighbours() {
   PhaseTimer timer(times_.neighbours);
-  if (!verlet_.needs_rebuild(particles_)) return;
+  if (verlet_.needs_rebuild(particles_)) rebuild_neighbours();
+}
+
+void World::rebuild_neighbours() {
   verlet_.build(particles_, candidates_);
   contacts_.rebuild(candidates_);
 }

@@ -57,6 +57,19 @@ class World {
   void initialise();
   void step();
 
+  // Checkpoints (world/world_checkpoint.cpp). prepare_checkpoint() brings the
+  // world, between two steps, to the state a restart reproduces exactly —
+  // neighbour list rebuilt from the current positions, an adaptive solver
+  // due to restart — so the run that writes a checkpoint and the run resumed
+  // from it take the same steps, bit for bit. save() writes what no scene
+  // holds: kinematics, integrator histories, contact table with every
+  // spring, energy accumulators, time. restore() reads it into a world built
+  // from the same scene and leaves it as prepare_checkpoint() would;
+  // CheckpointError if the checkpoint does not fit the scene.
+  void prepare_checkpoint();
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
+
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
   double dt() const { return integrator_.dt(); }
@@ -84,6 +97,7 @@ class World {
  private:
   void predict();
   void update_neighbours();
+  void rebuild_neighbours();
   void check_stability() const;
   // Adaptive schemes (world/adaptive_step.cpp): one event interval.
   void advance_adaptive(CvodeIntegrator& solver);

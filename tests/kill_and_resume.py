@@ -1,0 +1,205 @@
+#!/usr/bin/python3
+"""Checkpoints and restart, end to end, with the real `sprat` binary.
+
+For each contact law (A: overlap area, B: spheropolygon) and scheme (gear5,
+verlet, cvode_adams): a run killed with SIGKILL at a random moment — twice,
+the second time while resuming — and resumed with `sprat ratchet --resume`
+gives byte-identical cycles.csv and timeseries.csv to an uninterrupted run.
+Then, on law A / gear5: SIGINT and SIGTERM stop with 130 / 143 and a resume
+line; damaged checkpoints (bit flip, truncation, other format version) are
+refused, naming the next older valid one, which --checkpoint then resumes
+from, identically; a full disk (RLIMIT_FSIZE) stops the run with the path in
+the message and leaves CSV files that end on a whole row; and checkpoints do
+not change a fixed-step run (checkpoint_every = 0 gives the same bytes).
+
+usage: kill_and_resume.py SPRAT WORKDIR [--seed S]
+"""
+import argparse
+import os
+import random
+import resource
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+BASE = """
+[sample]
+cells_x = 7
+cells_y = 7
+seed = 3
+radius = {radius}
+
+[contact]
+law = "{law}"
+
+[integrator]
+scheme = "{scheme}"
+dt = {dt}
+
+[preparation]
+deposition_time = 0.01
+ramp_time = 0.005
+max_time = 0.05
+kinetic_threshold = 1e-8
+
+[loading]
+period = 0.00125
+cycles = {cycles}
+
+[output]
+every = {rows}
+checkpoint_every = {every}
+"""
+
+LAWS = {"A": dict(law="overlap_area", radius=0.0, dt=2.5e-6), "B": dict(law="spheropolygon", radius=5e-4, dt=1e-6)}
+FAILURES = []
+
+
+def check(ok, what):
+    print(("ok    " if ok else "FAIL  ") + what, flush=True)
+    if not ok:
+        FAILURES.append(what)
+
+
+def run(sprat, *args, **kw):
+    return subprocess.run([sprat, *args], capture_output=True, text=True, **kw)
+
+
+def same_output(a, b):
+    return all((a / f).read_bytes() == (b / f).read_bytes() for f in ("cycles.csv", "timeseries.csv"))
+
+
+def kill_at_random(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
+    """Starts cmd, waits until a checkpoint exists in folder, then a random delay, then sends sig.
+    Returns (returncode, stderr, killed: whether the signal came before the run ended)."""
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    while p.poll() is None and not any((folder / "checkpoints").glob("*.ckpt")):
+        time.sleep(0.01)
+    time.sleep(rng.uniform(*delay_range))
+    killed = p.poll() is None
+    if killed:
+        p.send_signal(sig)
+    _, err = p.communicate()
+    return p.returncode, err, killed
+
+
+def kill_fresh_run(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
+    """kill_at_random on a fresh run; when the run ended before the signal (the machine is
+    shared, so run times vary), it starts again with the delays halved, up to 6 times."""
+    lo, hi = delay_range
+    for _ in range(6):
+        shutil.rmtree(folder, ignore_errors=True)
+        code, err, killed = kill_at_random(cmd, (lo, hi), rng, folder, sig)
+        if killed:
+            break
+        lo, hi = lo / 2, hi / 2
+    return code, err, killed
+
+
+def scene_file(work, name, law, scheme, every=1, rows=100):
+    path = work / f"{name}.toml"
+    cycles = 2 if scheme.startswith("cvode") else 3  # CVODE: ~20× the cost per step here
+    path.write_text(BASE.format(scheme=scheme, every=every, rows=rows, cycles=cycles, **LAWS[law]))
+    return path
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("sprat")
+    ap.add_argument("work", type=Path)
+    ap.add_argument("--seed", type=int, default=int(time.time()))
+    a = ap.parse_args()
+    rng = random.Random(a.seed)
+    print(f"seed {a.seed} (rerun with --seed {a.seed})")
+    shutil.rmtree(a.work, ignore_errors=True)
+    a.work.mkdir(parents=True)
+    sprat = a.sprat
+
+    for law in LAWS:
+        # One prepared sample per law (gear5), cycled by every scheme.
+        prepared = a.work / f"prepared_{law}.toml"
+        r = run(sprat, "prepare", str(scene_file(a.work, f"prep_{law}", law, "gear5")), "-o", str(prepared))
+        check(r.returncode == 0, f"law {law}: prepare ({r.stderr.strip()})")
+        for scheme in ("gear5", "verlet", "cvode_adams"):
+            case = f"law {law}, {scheme}"
+            scene = scene_file(a.work, f"{law}_{scheme}", law, scheme)
+            ref, vic = a.work / f"ref_{law}_{scheme}", a.work / f"vic_{law}_{scheme}"
+            t0 = time.monotonic()
+            r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(ref), "--quiet")
+            duration = time.monotonic() - t0
+            check(r.returncode == 0, f"{case}: uninterrupted run ({duration:.1f} s) {r.stderr.strip()}")
+            cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
+            code, err, killed = kill_fresh_run(cmd, (0, 0.8 * duration), rng, vic)
+            check(killed and code == -signal.SIGKILL, f"{case}: killed with SIGKILL mid-run (code {code})")
+            resume = [sprat, "ratchet", "--resume", str(vic), "--quiet"]
+            code, err, killed2 = kill_at_random(resume, (0, 0.5 * duration), rng, vic)
+            check(code in (0, -signal.SIGKILL), f"{case}: first resume (killed again: {killed2}) {err.strip()}")
+            r = run(*resume)
+            check(r.returncode == 0, f"{case}: final resume {r.stderr.strip()}")
+            check(same_output(ref, vic), f"{case}: resumed run's cycles.csv and timeseries.csv byte-identical")
+
+    # Law A, gear5: signals, damaged checkpoints, full disk, runs without checkpoints.
+    scene = a.work / "A_gear5.toml"
+    prepared = a.work / "prepared_A.toml"
+    ref = a.work / "ref_A_gear5"
+    for sig, code_expected in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
+        vic = a.work / f"sig_{sig.name}"
+        cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
+        code, err, killed = kill_fresh_run(cmd, (0.05, 0.3), rng, vic, sig)
+        check(killed and code == code_expected and "resume with: sprat ratchet --resume" in err,
+              f"{sig.name}: exit {code} (expected {code_expected}), message: {err.strip()!r}")
+        r = run(sprat, "ratchet", "--resume", str(vic), "--quiet")
+        check(r.returncode == 0 and same_output(ref, vic), f"{sig.name}: resumed run identical to the uninterrupted one")
+
+    damaged = a.work / "damaged"
+    shutil.copytree(ref, damaged)
+    newest, older = sorted((damaged / "checkpoints").glob("*.ckpt"), reverse=True)[:2]
+    original = newest.read_bytes()
+    for what, data, expect in (
+        ("bit flip", original[:-9] + bytes([original[-9] ^ 0x10]) + original[-8:], "bad checksum"),
+        ("truncation", original[: len(original) // 2], "truncated"),
+        ("other version", original[:8] + (999).to_bytes(4, "little") + original[12:], "format version 999"),
+    ):
+        newest.write_bytes(data)
+        r = run(sprat, "ratchet", "--resume", str(damaged), "--quiet")
+        check(r.returncode == 2 and expect in r.stderr and str(older) in r.stderr and "--checkpoint" in r.stderr,
+              f"damaged checkpoint ({what}) refused, next older offered: {r.stderr.strip()!r}")
+    r = run(sprat, "ratchet", "--resume", str(damaged), "--checkpoint", str(older), "--quiet")
+    check(r.returncode == 0 and same_output(ref, damaged), "resume from the offered older checkpoint: identical output")
+
+    # A full disk: writes beyond 400 kB fail (EFBIG, SIGXFSZ ignored). A row
+    # every step makes the time series outgrow that, the checkpoints do not.
+    full = a.work / "full"
+    every_step = scene_file(a.work, "every_step", "A", "gear5", rows=1)
+
+    def limit_file_size():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (400_000, 400_000))
+
+    r = subprocess.run([sprat, "ratchet", str(every_step), "--sample", str(prepared), "--out", str(full), "--quiet"],
+                       capture_output=True, text=True, preexec_fn=limit_file_size)
+    check(r.returncode == 1 and str(full / "timeseries.csv") in r.stderr and "--resume" in r.stderr,
+          f"full disk: exit {r.returncode}, message names the file and how to resume: {r.stderr.strip()!r}")
+    for f in ("timeseries.csv", "cycles.csv", "timing.csv"):
+        text = (full / f).read_text() if (full / f).exists() else ""
+        rows = text.splitlines()
+        whole = text.endswith("\n") and len({row.count(",") for row in rows}) <= 1
+        check(whole, f"full disk: {f} ends on a whole row ({len(rows)} rows)")
+    check(not list((full / "checkpoints").glob("*.tmp")), "full disk: no half-written checkpoint left")
+
+    for scheme in ("gear5", "verlet"):
+        plain = a.work / f"plain_{scheme}"
+        s = scene_file(a.work, f"plain_{scheme}", "A", scheme, every=0)
+        r = run(sprat, "ratchet", str(s), "--sample", str(prepared), "--out", str(plain), "--quiet")
+        check(r.returncode == 0 and same_output(a.work / f"ref_A_{scheme}", plain),
+              f"{scheme}: a run without checkpoints gives the same bytes as one with")
+
+    print(f"{len(FAILURES)} failure(s)")
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
