@@ -218,16 +218,19 @@ CheckpointReader open_checkpoint(const fs::path& dir, const std::string& named) 
 int resume(const Options& o) {
   const fs::path dir = o.resume;
   Scene scene = load_scene((dir / "scene.toml").string());
-  if (o.cycles >= 0) scene.loading.cycles = o.cycles;
   scene.output.dir = dir.string();
   CheckpointReader checkpoint = open_checkpoint(dir, o.checkpoint);
   World world = World::from_scene(scene);
   auto out = std::make_unique<RatchetOutput>(dir, RatchetOutput::Mode::resume);
   const StopOnSignal stop;
   if (!o.quiet) std::cout << "resuming from " << checkpoint.path().string() << "\n";
-  resume_cycles(world, scene, *out, checkpoint, progress_line(o.progress), checkpoint_settings(scene, dir));
+  const std::optional<int> cycles = o.cycles >= 0 ? std::optional<int>(o.cycles) : std::nullopt;
+  resume_cycles(world, scene, *out, checkpoint, cycles, progress_line(o.progress), checkpoint_settings(scene, dir));
   end_progress_line(o.progress);
-  if (!o.quiet) print_cycle_table(out->rows());
+  if (out->rows().empty())
+    std::cout << "nothing to do: the checkpoint is at the end of the run (--cycles N extends it)\n";
+  else if (!o.quiet)
+    print_cycle_table(out->rows());
   return 0;
 }
 

@@ -135,7 +135,8 @@ class CyclicRun {
       : world_(world), scene_(scene), observer_(observer), progress_(progress), checkpoints_(checkpoints),
         dt_(world.dt()),
         per_cycle_(std::max<std::uint64_t>(1, steps_for(2 * scene.loading.period, dt_))),
-        every_(static_cast<std::uint64_t>(scene.output.every)) {}
+        every_(static_cast<std::uint64_t>(scene.output.every)),
+        cycles_(scene.loading.cycles) {}
 
   // A fresh run: perturbation, strain reference, walls released, gravity off.
   void begin() {
@@ -154,18 +155,21 @@ class CyclicRun {
     if (enabled()) write_checkpoint();
   }
 
-  void restore(CheckpointReader& in) {
+  // cycles: the run's new length, else the one it had when the checkpoint was written.
+  void restore(CheckpointReader& in, std::optional<int> cycles) {
     world_.restore(in);
     in.section("RUNS");
     in.get(ref_.position), in.get(ref_.rve);
     in.get(step_start_), in.get(k_), in.get(ledger_start_), in.get(cycle_ledger_), in.get(cycle_seconds_);
     if (in.get<std::uint64_t>() != per_cycle_) in.fail("its cycle length (steps per cycle) differs from the scene's");
+    cycles_ = cycles.value_or(in.get<int>());
     observer_.restore(in);
   }
 
   // A file the run cannot write (disk full, folder gone) stops it: one more
   // checkpoint is attempted (it succeeds only if the output can still be
   // made durable), and the message says where to resume from.
+  int cycles() const { return cycles_; }
   void run() {
     try {
       loop();
@@ -187,7 +191,7 @@ class CyclicRun {
 
  private:
   void loop() {
-    const std::uint64_t total = per_cycle_ * static_cast<std::uint64_t>(std::max(0, scene_.loading.cycles));
+    const std::uint64_t total = per_cycle_ * static_cast<std::uint64_t>(std::max(0, cycles_));
     Walls& W = world_.walls();
     const auto start = Clock::now();
     const std::uint64_t k_start = k_;
@@ -200,7 +204,7 @@ class CyclicRun {
       ++k_;
       if (k_ % every_ == 0) observer_.sample(sample());
       if (progress_ && k_ % kProgressEvery == 0)
-        progress_({"cycle", static_cast<double>(k_) / static_cast<double>(total), c, scene_.loading.cycles,
+        progress_({"cycle", static_cast<double>(k_) / static_cast<double>(total), c, cycles_,
                    static_cast<double>(k_ - k_start) / seconds_since(start)});
       if (k_ % per_cycle_ == 0) {
         const Measurement end = sample();
@@ -235,6 +239,7 @@ class CyclicRun {
     out.put(ref_.position), out.put(ref_.rve);
     out.put(step_start_), out.put(k_), out.put(ledger_start_), out.put(cycle_ledger_), out.put(cycle_seconds_);
     out.put(per_cycle_);
+    out.put(cycles_);
     observer_.save(out);  // after the state: the files are durable before the checkpoint names their sizes
     std::filesystem::create_directories(checkpoint_folder(checkpoints_.run_dir));
     std::filesystem::path path = checkpoint_path(checkpoints_.run_dir, world_.steps());
@@ -255,6 +260,7 @@ class CyclicRun {
   std::uint64_t k_ = 0;  // steps since cycling began
   EnergyLedger ledger_start_, cycle_ledger_;
   double cycle_seconds_ = 0;  // wall time of the current cycle before a resume (timing.csv)
+  int cycles_;                // the run's length
 };
 
 }  // namespace
@@ -267,9 +273,9 @@ void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const
 }
 
 void resume_cycles(World& world, const Scene& scene, CycleObserver& observer, CheckpointReader& checkpoint,
-                   const ProgressFn& progress, const CheckpointSettings& checkpoints) {
+                   std::optional<int> cycles, const ProgressFn& progress, const CheckpointSettings& checkpoints) {
   CyclicRun run(world, scene, observer, progress, checkpoints);
-  run.restore(checkpoint);
+  run.restore(checkpoint, cycles);
   run.run();
 }
 

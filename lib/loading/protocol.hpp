@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -89,10 +90,12 @@ class RunInterrupted : public std::runtime_error {
 void run_cycles(World& world, const Scene& scene, CycleObserver& observer, const ProgressFn& progress = {},
                 const CheckpointSettings& checkpoints = {});
 // Continues a run from a checkpoint that run_cycles wrote. world: built from
-// the run's scene (CheckpointError if the checkpoint does not fit it);
-// scene.loading.cycles may be larger than the original run's.
+// the run's scene (CheckpointError if the checkpoint does not fit it).
+// cycles: the run's new total length; by default the one it had when the
+// checkpoint was written (scene.loading.cycles is not used).
 void resume_cycles(World& world, const Scene& scene, CycleObserver& observer, CheckpointReader& checkpoint,
-                   const ProgressFn& progress = {}, const CheckpointSettings& checkpoints = {});
+                   std::optional<int> cycles = {}, const ProgressFn& progress = {},
+                   const CheckpointSettings& checkpoints = {});
 
 // Typical length ℓ: the sample's cell size, or √(mean particle area).
 double length_scale(const Scene& scene, const Particles& particles);
