@@ -119,8 +119,10 @@ CLI::App* add_bench_accuracy(CLI::App& bench, AccuracyOptions& o) {
   auto* c = bench.add_subcommand("accuracy", "work-precision: wall time against error for every scheme and time step "
                                              "(or tolerance) on reference problems");
   c->add_option("--out", o.out, "folder for workprecision.csv (default out/bench)");
-  c->add_option("--problem", o.problems, "hexagons and/or cycle49 (default: both)")
-      ->check(CLI::IsMember({"hexagons", "cycle49"}));
+  c->add_option("--problem", o.problems,
+                "hexagons, cycle49 (law A), cycle49b (law B), table1 (400 grains, hours) (default: the first three)")
+      ->check(CLI::IsMember({"hexagons", "cycle49", "cycle49b", "table1"}));
+  c->add_option("--table1", o.table1, "scene of problem table1 (default validation/scenes/table1.toml)");
   c->add_flag("--force", o.force, "overwrite an existing workprecision.csv");
   return c;
 }
@@ -135,6 +137,7 @@ int bench_accuracy(const AccuracyOptions& o) {
   settings.cycle_scene.loading.period = 0.005;  // tests/data/small.toml's short cycle
   settings.cycle_scene.output.every = 200;
   settings.problems = o.problems;
+  if (std::count(o.problems.begin(), o.problems.end(), "table1")) settings.table1_scene = load_scene(o.table1);
   std::cout << fmt::format("{:<9} {:<12} {:>10} {:>8} {:>10} {:>12} {:>11} {:>11}\n", "problem", "scheme", "dt", "rtol",
                            "seconds", "traj err/l", "energy err", "gamma err");
   const std::vector<WorkPrecisionPoint> points = run_accuracy(settings, [](const WorkPrecisionPoint& p) {

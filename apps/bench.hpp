@@ -35,7 +35,8 @@ int bench_stability(const BenchOptions& o);
 
 struct AccuracyOptions {
   std::string out = "out/bench";
-  std::vector<std::string> problems = {"hexagons", "cycle49"};
+  std::vector<std::string> problems = {"hexagons", "cycle49", "cycle49b"};
+  std::string table1 = "validation/scenes/table1.toml";  // the scene of problem "table1"
   bool force = false;
 };
 CLI::App* add_bench_accuracy(CLI::App& bench, AccuracyOptions& o);

@@ -1,6 +1,9 @@
 #!/usr/bin/python3
 """Work-precision plot of `sprat bench accuracy`: one panel per problem, one
-curve per scheme, wall time against trajectory error (log-log).
+curve per scheme, wall time against trajectory error (log-log). A problem's
+"floor" row (the reference rerun from positions moved by 1e-15 l: the
+packing's own sensitivity) is drawn as a vertical dashed line: errors left
+of it measure that sensitivity, not the scheme.
 
     validation/plot_workprecision.py OUT/workprecision.csv [-o OUT/workprecision.png]
 """
@@ -28,6 +31,9 @@ def main():
         for r in rows:
             if r["problem"] == problem:
                 curves[r["scheme"]].append((float(r["trajectory_error"]), float(r["seconds"])))
+        floor = curves.pop("floor", None)
+        if floor:
+            ax.axvline(floor[0][0], color="grey", ls="--", label="sensitivity floor (1e-15 l)")
         for scheme, pts in sorted(curves.items()):
             pts.sort()
             ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=scheme)

@@ -43,6 +43,7 @@ Scene hexagon_scene(const std::string& scheme, double dt, double rtol) {
   s.contact.gamma_n = s.contact.gamma_t = 0;
   s.integrator.scheme = scheme;
   s.integrator.dt = dt;
+  s.integrator.dt_factor.reset();
   if (rtol > 0) s.integrator.rtol = rtol, s.integrator.atol = 1e-2 * rtol;
   auto hexagon = [](Vec2 centre, double phase) {
     std::vector<Vec2> v;
@@ -87,8 +88,9 @@ Run run_hexagons(const std::string& scheme, double dt, double rtol) {
 
 // --- cycle49 ----------------------------------------------------------------
 
-Run run_cycle(const Scene& prepared, const std::string& scheme, double dt, double rtol) {
+Run run_cycle(const Scene& prepared, const std::string& scheme, double dt, double rtol, double perturbation = 0) {
   Scene s = prepared;
+  s.loading.perturbation = perturbation;
   s.integrator.scheme = scheme;
   s.integrator.dt = dt;
   if (rtol > 0) s.integrator.rtol = rtol, s.integrator.atol = 1e-2 * rtol;
@@ -124,10 +126,11 @@ std::vector<WorkPrecisionPoint> run_accuracy(const AccuracySettings& settings, c
   };
   const std::vector<std::string> fixed = {"gear5", "gear4", "verlet"};
   const std::vector<std::string> adaptive = {"cvode_adams", "cvode_bdf"};
-  const bool hexagons = std::count(settings.problems.begin(), settings.problems.end(), "hexagons") > 0;
-  const bool cycle = std::count(settings.problems.begin(), settings.problems.end(), "cycle49") > 0;
+  auto wanted = [&](const char* problem) {
+    return std::count(settings.problems.begin(), settings.problems.end(), problem) > 0;
+  };
 
-  if (hexagons) {
+  if (wanted("hexagons")) {
     const double length = 0.01;  // ℓ: the hexagons' size
     const Run ref = run_hexagons("cvode_adams", kHexagonTime / 256, 1e-13);
     for (const std::string& scheme : fixed)
@@ -146,34 +149,50 @@ std::vector<WorkPrecisionPoint> run_accuracy(const AccuracySettings& settings, c
              r.energy_change, 0});
       }
   }
-  if (cycle) {
-    const Scene& scene = settings.cycle_scene;
+  // One load cycle of a prepared sample, every scheme against gear5 at Δt/16.
+  auto cycle_problem = [&](const std::string& name, const Scene& scene) {
     World world = World::from_scene(scene);
     prepare_sample(world, scene);
     const Scene prepared = snapshot_scene(scene, world);
     const double length = scene.sample ? scene.sample->cell_size : 0.01;
-    const double dt0 = scene.integrator.dt;
+    const double dt0 = world.dt();
     const Run ref = run_cycle(prepared, "gear5", dt0 / 16, 0);
+    // The sensitivity floor: the reference run again from positions moved by
+    // 1e-15 ℓ. A packing amplifies any difference (round-off included), so
+    // trajectory errors at or below this one measure that, not the scheme.
+    const Run floor = run_cycle(prepared, "gear5", dt0 / 16, 0, 1e-15);
+    add({name, "floor", dt0 / 16, 0, floor.seconds, floor.steps / floor.seconds, trajectory_error(floor, ref, length),
+         0, std::abs(floor.gamma - ref.gamma)});
     for (const std::string& scheme : fixed)
       for (double f : {1.0, 0.5, 0.25}) {
         const Run r = run_cycle(prepared, scheme, dt0 * f, 0);
-        add({"cycle49", scheme, dt0 * f, 0, r.seconds, r.steps / r.seconds, trajectory_error(r, ref, length), 0,
+        add({name, scheme, dt0 * f, 0, r.seconds, r.steps / r.seconds, trajectory_error(r, ref, length), 0,
              std::abs(r.gamma - ref.gamma)});
       }
     for (const std::string& scheme : adaptive)
       for (double rtol : {1e-4, 1e-5, 1e-6}) {
         const Run r = run_cycle(prepared, scheme, dt0, rtol);
-        add({"cycle49", scheme, dt0, rtol, r.seconds, r.steps / r.seconds, trajectory_error(r, ref, length), 0,
+        add({name, scheme, dt0, rtol, r.seconds, r.steps / r.seconds, trajectory_error(r, ref, length), 0,
              std::abs(r.gamma - ref.gamma)});
       }
+  };
+  if (wanted("cycle49")) cycle_problem("cycle49", settings.cycle_scene);
+  if (wanted("cycle49b")) {
+    Scene b = settings.cycle_scene;
+    b.contact.law = "spheropolygon";
+    if (b.sample) b.sample->radius = 0.05 * b.sample->cell_size;
+    b.integrator.dt = 1e-6;
+    b.integrator.dt_factor.reset();
+    cycle_problem("cycle49b", b);
   }
+  if (wanted("table1")) cycle_problem("table1", settings.table1_scene);
   return out;
 }
 
 std::vector<std::size_t> pareto_front(const std::vector<WorkPrecisionPoint>& points, const std::string& problem) {
   std::vector<std::size_t> idx;
   for (std::size_t k = 0; k < points.size(); ++k)
-    if (points[k].problem == problem) idx.push_back(k);
+    if (points[k].problem == problem && points[k].scheme != "floor") idx.push_back(k);
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return points[a].seconds < points[b].seconds; });
   std::vector<std::size_t> front;
   double best = INFINITY;

@@ -12,6 +12,11 @@
 //              |γ − γ_ref| after the cycle. Reference: gear5 at Δt/16 of the
 //              default (first order here: its own error ≈ 1/8 of gear5's at
 //              Δt/2).
+//   cycle49b   the same for law B: the sample's cells eroded and swept by
+//              r = 0.05 ℓ (as `sprat compare` does), default Δt = 1 µs (law B
+//              needs about half of law A's step: README, stability table).
+//   table1     the same for the 400-grain Table-1 scene (law A; the caller's
+//              table1_scene): the full profile, hours — only when asked for.
 // Fixed-step schemes sweep Δt; CVODE sweeps rtol (atol = 1e-2 rtol) at a
 // fixed event interval.
 #include <functional>
@@ -33,8 +38,9 @@ struct WorkPrecisionPoint {
 };
 
 struct AccuracySettings {
-  Scene cycle_scene;  // the sample of "cycle49" and its preparation
-  std::vector<std::string> problems = {"hexagons", "cycle49"};
+  Scene cycle_scene;   // the sample of "cycle49" and "cycle49b" and its preparation
+  Scene table1_scene;  // "table1"
+  std::vector<std::string> problems = {"hexagons", "cycle49", "cycle49b"};
 };
 
 using AccuracyProgress = std::function<void(const WorkPrecisionPoint&)>;
