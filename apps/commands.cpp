@@ -85,9 +85,8 @@ void print_preparation(const PreparationReport& r) {
 constexpr const char* kSeriesColumns[] = {
     "t", "sigma1", "sigma2", "p", "q", "eps_v", "gamma", "phi", "omega", "coordination", "n_s", "kinetic_energy",
     "E_rot", "E_normal", "E_tangential", "E_walls", "W_walls", "D_damping", "D_sliding", "D_walls", "residual"};
-constexpr const char* kCycleColumns[] = {"N",          "gamma_N",   "eps_N",     "phi_N",     "omega_N",
-                                         "n_s",        "coordination", "W_walls", "D_damping", "D_sliding",
-                                         "D_walls",    "residual"};
+constexpr const char* kCycleColumns[] = {"N", "gamma_N", "eps_N", "phi_N", "omega_N", "n_s", "coordination",
+                                         "W_walls", "D_damping", "D_sliding", "D_walls", "residual"};
 constexpr const char* kTimingColumns[] = {"N", "wall_seconds", "steps", "steps_per_second"};
 
 // timeseries.csv, cycles.csv, timing.csv of a run folder. A resumed run
