@@ -144,4 +144,40 @@ TEST(Checkpoint, DamagedOrMismatchedCheckpointsAreRefusedNamingTheFileAndTheFaul
   EXPECT_PRED2(has, refusal(bad, other), "another integrator scheme or time step");
 }
 
+// A file whose checksum is right but whose contact table cannot be (a
+// forged or mis-written one) is refused before anything indexes with it.
+TEST(Checkpoint, InconsistentContactTableIsRefused) {
+  auto refused = [](const PairContact& entry) {
+    CheckpointWriter out;
+    out.section("CONT");
+    out.put(std::vector<PairContact>{entry});
+    out.put(std::vector<ContactState>(3 * kWallCount));
+    out.put(int{kWallCount});
+    const fs::path path = temp_file("forged.ckpt");
+    out.commit(path);
+    CheckpointReader in(path);
+    ContactTable table;
+    table.resize_walls(3, kWallCount);
+    try {
+      table.restore(in, 3);
+    } catch (const CheckpointError& e) {
+      return std::string(e.what()).find("inconsistent") != std::string::npos;
+    }
+    return false;
+  };
+  PairContact good{0, 2, {}};
+  EXPECT_FALSE(refused(good));
+  PairContact c = good;
+  c.j = 3;  // no particle 3
+  EXPECT_TRUE(refused(c));
+  c = good;
+  c.i = 2;  // i = j
+  EXPECT_TRUE(refused(c));
+  c = good;
+  c.state.springs = ContactState::kMaxSprings + 1;
+  EXPECT_TRUE(refused(c));
+  c.state.springs = -1;
+  EXPECT_TRUE(refused(c));
+}
+
 }  // namespace

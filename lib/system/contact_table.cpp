@@ -23,11 +23,21 @@ void ContactTable::save(CheckpointWriter& out) const {
   out.put(pairs_), out.put(wall_), out.put(walls_);
 }
 
-void ContactTable::restore(CheckpointReader& in) {
+void ContactTable::restore(CheckpointReader& in, std::size_t particles) {
   in.section("CONT");
   const std::size_t wall_entries = wall_.size();
+  const int walls = walls_;
   in.get(pairs_), in.get(wall_), in.get(walls_);
-  if (wall_.size() != wall_entries) in.fail("its particle–wall contact table does not fit the run's scene");
+  if (wall_.size() != wall_entries || walls_ != walls) in.fail("its particle–wall contact table does not fit the run's scene");
+  auto springs_ok = [](const ContactState& s) { return s.springs >= 0 && s.springs <= ContactState::kMaxSprings; };
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairContact& c = pairs_[k];
+    const bool ordered = k == 0 || pairs_[k - 1].i < c.i || (pairs_[k - 1].i == c.i && pairs_[k - 1].j < c.j);
+    if (!(c.i < c.j && c.j < particles && ordered && springs_ok(c.state)))
+      in.fail("its contact table is inconsistent (pair indices, order or spring counts)");
+  }
+  for (const ContactState& s : wall_)
+    if (!springs_ok(s)) in.fail("its particle–wall contact table has an impossible spring count");
 }
 
 }  // namespace sprat

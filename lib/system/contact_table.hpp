@@ -62,9 +62,11 @@ class ContactTable {
     walls_ = walls;
   }
 
-  // Checkpoints: every entry with its springs, byte for byte.
+  // Checkpoints: every entry with its springs, byte for byte. restore()
+  // refuses a table that cannot belong to `particles` particles (indices,
+  // order, spring counts), so even a forged file cannot index out of range.
   void save(CheckpointWriter& out) const;
-  void restore(CheckpointReader& in);
+  void restore(CheckpointReader& in, std::size_t particles);
 
   std::span<PairContact> pairs() { return pairs_; }
   std::span<const PairContact> pairs() const { return pairs_; }

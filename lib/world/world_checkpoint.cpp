@@ -37,7 +37,7 @@ void World::restore(CheckpointReader& in) {
   integrator_.restore(in);
   in.get_exact(std::span(translation_acceleration_), "translational accelerations");
   in.get_exact(std::span(rotation_acceleration_), "angular accelerations");
-  contacts_.restore(in);
+  contacts_.restore(in, particles_.size());
   rebuild_neighbours();
   adaptive_.valid = false;
 }
