@@ -61,3 +61,9 @@ if(NOT SPRAT_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/validation/check_quick --sprat $<TARGET_FILE:sprat> --jobs 2)
   set_tests_properties(validation_quick PROPERTIES LABELS validation TIMEOUT 900 PROCESSORS 2)
 endif()
+sprat_test(test_checkpoint)
+# Checkpoints end to end with the real binary: runs killed (SIGKILL) at random
+# moments and resumed give byte-identical results, for both laws × gear5,
+# verlet, cvode_adams; signals, damaged checkpoints, a full disk.
+add_test(NAME kill_and_resume COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume.py $<TARGET_FILE:sprat>
+         ${CMAKE_CURRENT_BINARY_DIR}/kill_and_resume)

@@ -71,6 +71,8 @@ TEST(Scene, DefaultsAreTable1) {
   EXPECT_EQ(s.output.micro_every, 1);
   EXPECT_EQ(s.output.micro_tracked, 8);
   EXPECT_FALSE(s.output.vtk);
+  EXPECT_EQ(s.output.checkpoint_every, 10);
+  EXPECT_EQ(s.output.checkpoint_keep, 2);
   EXPECT_TRUE(s.contacts.empty());
 }
 
@@ -211,6 +213,8 @@ TEST(SceneErrors, OutOfRange) {
   expect_error("[output]\nmicro_tracked = 10001\n", 2, {"output.micro_tracked: must be ≤ 10000, got 10001"});
   expect_error("[output]\n\nmicro = 1\n", 3, {"output.micro: expected a boolean, got integer"});
   expect_error("[output]\nvtk = \"yes\"\n", 2, {"output.vtk: expected a boolean, got string"});
+  expect_error("[output]\ncheckpoint_every = -1\n", 2, {"output.checkpoint_every: must be ≥ 0, got -1"});
+  expect_error("[output]\ncheckpoint_keep = 0\n", 2, {"output.checkpoint_keep: must be ≥ 1, got 0"});
   expect_error("[output]\ndir = \"\"\n", 2, {"output.dir: must not be empty"});
   expect_error("[[particle]]\nvertices = [[0, 0]]\nradius = -0.1\n", 3, {"particle[0].radius: must be ≥ 0"});
   expect_error("[[particle]]\nvertices = [[0, 0], [1, 0], [0, 1]]\n[[contact_spring]]\ni = 0\nj = 0\n", 5,
@@ -350,6 +354,8 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.output.micro_every, b.output.micro_every);
   EXPECT_EQ(a.output.micro_tracked, b.output.micro_tracked);
   EXPECT_EQ(a.output.vtk, b.output.vtk);
+  EXPECT_EQ(a.output.checkpoint_every, b.output.checkpoint_every);
+  EXPECT_EQ(a.output.checkpoint_keep, b.output.checkpoint_keep);
   ASSERT_EQ(a.contacts.size(), b.contacts.size());
   for (std::size_t k = 0; k < a.contacts.size(); ++k) {
     EXPECT_EQ(a.contacts[k].i, b.contacts[k].i);
@@ -455,6 +461,8 @@ Scene random_scene(Rng& r) {
   s.output.micro_every = r.integer(1, std::numeric_limits<int>::max());
   s.output.micro_tracked = r.integer(0, 10000);
   s.output.vtk = r.coin();
+  s.output.checkpoint_every = r.integer(0, 1000);
+  s.output.checkpoint_keep = r.integer(1, 10);
   return s;
 }
 

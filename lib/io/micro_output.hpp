@@ -99,6 +99,14 @@ class TeeObserver : public CycleObserver {
     first_.cycle_done(r, wall_seconds, steps);
     if (second_) second_->cycle_done(r, wall_seconds, steps);
   }
+  void save(CheckpointWriter& out) override {
+    first_.save(out);
+    if (second_) second_->save(out);
+  }
+  void restore(CheckpointReader& in) override {
+    first_.restore(in);
+    if (second_) second_->restore(in);
+  }
 
  private:
   CycleObserver& first_;
