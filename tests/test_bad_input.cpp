@@ -18,6 +18,7 @@
 #include "geometry/clipping.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/spheropolygon.hpp"
+#include "bench/stability.hpp"
 #include "io/scene.hpp"
 #include "neighbours/verlet_list.hpp"
 #include "packing/sample.hpp"
@@ -234,6 +235,21 @@ angular_velocity = 0.0
   }
 }
 
+// A 4 × 2 Voronoi sample with the defaults (law A, gear5, no walls): the
+// fuzz_world binary of the previous session crashed freeing the contact
+// table after 8 steps of it (heap corruption reported by ASan at
+// ~ContactTable). Kept to run under the asan preset.
+TEST(FuzzRegression, SmallDefaultSampleStepsAndTearsDown) {
+  const std::string text = "#A(parinf.ndrts)7.\n[sample]\ncells_x = 4#\ncells_y = 2\nseed = 1";
+  {
+    World world = World::from_scene(parse_scene(text, "fuzz.toml"));
+    world.initialise();
+    for (int k = 0; k < 8; ++k) world.step();
+    EXPECT_EQ(world.particles().size(), 8u);
+    EXPECT_EQ(non_finite(world), "");
+  }
+}
+
 namespace {
 Particles triangles(const std::vector<Vec2>& centres) {
   Particles p;
@@ -321,7 +337,7 @@ TEST(BadParticles, GeometryErrorsNameFileLineAndParticle) {
 }
 
 // A [sample] whose sweep radius erodes a Voronoi cell away names the key and
-// the fix (its table has no line: the cells are generated).
+// the fix; from a scene file, also the file and the radius key's line.
 TEST(BadParticles, SampleRadiusThatErodesCellsAway) {
   SampleSettings s;
   s.cells_x = s.cells_y = 3;
@@ -335,6 +351,8 @@ TEST(BadParticles, SampleRadiusThatErodesCellsAway) {
     EXPECT_TRUE(contains(m, "[sample] radius = 0.006 erodes Voronoi cell")) << m;
     EXPECT_TRUE(contains(m, "use a smaller radius")) << m;
   }
+  expect_scene_error("[contact]\nlaw = \"spheropolygon\"\n\n[sample]\ncells_x = 3\ncells_y = 3\nradius = 0.006\n", 7,
+                     {"[sample] radius = 0.006 erodes Voronoi cell", "use a smaller radius"});
 }
 
 // --- scene-file rejections not covered by test_scene.cpp --------------------
