@@ -4,9 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <ctime>
 
 #include <fmt/format.h>
 
@@ -15,8 +13,6 @@
 namespace sprat {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Heap bytes in use (glibc's mallinfo2: arena blocks in use + mmapped
 // blocks). Unlike the resident set it does not depend on whether freed pages
@@ -86,19 +82,11 @@ SpeedCase run_case(const Scene& packing, const SpeedSettings& s, const std::stri
                                 static_cast<double>(w.contacts().walls().size()) * sizeof(ContactState)) /
                                nd;
 
-  const PhaseTimes before = w.phase_times();
-  const std::uint64_t builds = w.neighbour_builds();
-  const std::clock_t cpu = std::clock();
-  const auto start = Clock::now();
-  for (int k = 0; k < r.steps; ++k) w.step();
-  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  r.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
-  const PhaseTimes& after = w.phase_times();
-  r.phases.predict = after.predict - before.predict;
-  r.phases.neighbours = after.neighbours - before.neighbours;
-  r.phases.forces = after.forces - before.forces;
-  r.phases.correct = after.correct - before.correct;
-  r.neighbour_builds = w.neighbour_builds() - builds;
+  const TimedSteps timed = time_steps(w, r.steps);
+  r.seconds = timed.seconds;
+  r.cpu_seconds = timed.cpu_seconds;
+  r.phases = timed.phases;
+  r.neighbour_builds = timed.neighbour_builds;
   r.particle_steps_per_second = r.seconds > 0 ? nd * static_cast<double>(r.steps) / r.seconds : 0.0;
   r.contacts_per_particle = touching_per_particle(w);
   r.candidates_per_particle = static_cast<double>(w.contacts().pairs().size()) / nd;

@@ -274,19 +274,11 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.kinetic_energy = w.particles().kinetic_energy();
   for (int k = 0; k < s.warmup; ++k) w.step();
 
-  const PhaseTimes before = w.phase_times();
-  const std::uint64_t builds = w.neighbour_builds();
-  const std::clock_t cpu = std::clock();
-  const auto start = Clock::now();
-  for (int k = 0; k < s.steps; ++k) w.step();
-  r.seconds = seconds_since(start);
-  r.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
-  const PhaseTimes& after = w.phase_times();
-  r.phases.predict = after.predict - before.predict;
-  r.phases.neighbours = after.neighbours - before.neighbours;
-  r.phases.forces = after.forces - before.forces;
-  r.phases.correct = after.correct - before.correct;
-  r.neighbour_builds = w.neighbour_builds() - builds;
+  const TimedSteps timed = time_steps(w, s.steps);
+  r.seconds = timed.seconds;
+  r.cpu_seconds = timed.cpu_seconds;
+  r.phases = timed.phases;
+  r.neighbour_builds = timed.neighbour_builds;
   r.particle_steps_per_second =
       r.seconds > 0 ? static_cast<double>(s.particles) * static_cast<double>(s.steps) / r.seconds : 0.0;
   const ContactCount c = count_contacts(w);
@@ -297,6 +289,24 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.candidates_per_particle = static_cast<double>(w.contacts().pairs().size()) / static_cast<double>(s.particles);
   omp_set_num_threads(threads_before);
   return r;
+}
+
+TimedSteps time_steps(World& w, int steps) {
+  TimedSteps t;
+  const PhaseTimes before = w.phase_times();
+  const std::uint64_t builds = w.neighbour_builds();
+  const std::clock_t cpu = std::clock();
+  const auto start = Clock::now();
+  for (int k = 0; k < steps; ++k) w.step();
+  t.seconds = seconds_since(start);
+  t.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
+  const PhaseTimes& after = w.phase_times();
+  t.phases.predict = after.predict - before.predict;
+  t.phases.neighbours = after.neighbours - before.neighbours;
+  t.phases.forces = after.forces - before.forces;
+  t.phases.correct = after.correct - before.correct;
+  t.neighbour_builds = w.neighbour_builds() - builds;
+  return t;
 }
 
 }  // namespace sprat

@@ -109,4 +109,13 @@ Scene throughput_packing(const ThroughputSettings& s, double& prepare_seconds, s
 // Prepares (or loads) the packing and times the steps.
 ThroughputResult run_throughput(const ThroughputSettings& s);
 
+// `steps` steps of w timed (shared by `bench throughput` and `bench speed`):
+// wall and CPU seconds, the phases and the neighbour builds meanwhile.
+struct TimedSteps {
+  double seconds = 0, cpu_seconds = 0;
+  PhaseTimes phases;
+  std::uint64_t neighbour_builds = 0;
+};
+TimedSteps time_steps(World& w, int steps);
+
 }  // namespace sprat
