@@ -25,7 +25,8 @@ double heap_in_use() {
 // k with n = tile · k², k ≥ 2, or 0.
 std::size_t tiles_per_side(std::size_t n, std::size_t tile) {
   if (tile == 0 || n <= tile || n % tile != 0) return 0;
-  const auto k = static_cast<std::size_t>(std::llround(std::sqrt(static_cast<double>(n / tile))));
+  const std::size_t copies = n / tile;  // exact: n % tile == 0
+  const auto k = static_cast<std::size_t>(std::llround(std::sqrt(static_cast<double>(copies))));
   return k * k * tile == n ? k : 0;
 }
 

@@ -132,7 +132,8 @@ void MicroOutput::observe(double time) {
     }
     return;
   }
-  for (const auto& [i, j] : tracked_) {
+  for (const auto& pair : tracked_) {
+    const int i = pair.first, j = pair.second;  // named: clang 14 cannot capture structured bindings in a lambda yet (C++20)
     const auto it = std::find_if(contacts.begin(), contacts.end(), [&](const ContactRecord& c) { return c.i == i && c.j == j; });
     if (it != contacts.end())
       write_track_row({time, cycle, i, j, true, it->fn, it->ft, it->tan_eta, it->sliding, slip_.slip(i, j)});

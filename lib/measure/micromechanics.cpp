@@ -71,7 +71,7 @@ std::vector<Vec2> current_vertices(const Particles& p, std::size_t i) {
   const double c = std::cos(p.angle[i]), s = std::sin(p.angle[i]);
   std::vector<Vec2> v;
   v.reserve(p.body_vertices(i).size());
-  for (const Vec2& b : p.body_vertices(i)) v.push_back(p.position[i] + rotate(b, c, s));
+  for (const Vec2& b : p.body_vertices(i)) v.emplace_back(p.position[i] + rotate(b, c, s));
   return v;
 }
 
