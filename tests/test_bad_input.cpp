@@ -235,10 +235,10 @@ angular_velocity = 0.0
   }
 }
 
-// A 4 × 2 Voronoi sample with the defaults (law A, gear5, no walls): the
+// A 4 × 2 Voronoi sample with the defaults (law A, gear5, no walls): a stale
 // fuzz_world binary of the previous session crashed freeing the contact
-// table after 8 steps of it (heap corruption reported by ASan at
-// ~ContactTable). Kept to run under the asan preset.
+// table after 8 steps of it (ASan at ~ContactTable); rebuilt from this
+// session's code it does not. Kept so the asan preset checks the case.
 TEST(FuzzRegression, SmallDefaultSampleStepsAndTearsDown) {
   const std::string text = "#A(parinf.ndrts)7.\n[sample]\ncells_x = 4#\ncells_y = 2\nseed = 1";
   {
