@@ -164,9 +164,7 @@ void print_cycle_table(const std::vector<CycleRow>& rows) {
 
 CheckpointSettings checkpoint_settings(const Scene& s, const fs::path& dir) {
   CheckpointSettings c;
-  // The micromechanics observer's own state (references, half-cycle sets,
-  // tracked contacts) is not in a checkpoint yet: no checkpoints with it.
-  if (s.output.checkpoint_every > 0 && !s.output.micro && !s.output.vtk) c.run_dir = dir;
+  if (s.output.checkpoint_every > 0) c.run_dir = dir;
   c.every = s.output.checkpoint_every;
   c.keep = s.output.checkpoint_keep;
   c.stop = stop_flag();
@@ -225,16 +223,16 @@ int resume(const Options& o) {
   const fs::path dir = o.resume;
   Scene scene = load_scene((dir / "scene.toml").string());
   scene.output.dir = dir.string();
-  if (scene.output.micro || scene.output.vtk)
-    throw UsageError(dir.string() + ": the run writes micromechanics or ParaView files ([output] micro / vtk), "
-                     "whose state checkpoints do not hold yet; start it again with --force");
   CheckpointReader checkpoint = open_checkpoint(dir, o.checkpoint);
   World world = World::from_scene(scene);
   auto out = std::make_unique<RatchetOutput>(dir, RatchetOutput::Mode::resume);
+  std::optional<MicroOutput> micro;
+  if (scene.output.micro || scene.output.vtk) micro.emplace(world, scene, dir, MicroOutput::Mode::resume);
+  TeeObserver observers(*out, micro ? &*micro : nullptr);
   const StopOnSignal stop;
   if (!o.quiet) std::cout << "resuming from " << checkpoint.path().string() << "\n";
   const std::optional<int> cycles = o.cycles >= 0 ? std::optional<int>(o.cycles) : std::nullopt;
-  resume_cycles(world, scene, *out, checkpoint, cycles, progress_line(o.progress), checkpoint_settings(scene, dir));
+  resume_cycles(world, scene, observers, checkpoint, cycles, progress_line(o.progress), checkpoint_settings(scene, dir));
   end_progress_line(o.progress);
   if (out->rows().empty())
     std::cout << "nothing to do: the checkpoint is at the end of the run (--cycles N extends it)\n";

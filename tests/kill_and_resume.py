@@ -4,8 +4,8 @@
 For each contact law (A: overlap area, B: spheropolygon) and scheme (gear5,
 verlet, cvode_adams): a run killed with SIGKILL at a random moment — twice,
 the second time while resuming — and resumed with `sprat ratchet --resume`
-gives byte-identical cycles.csv and timeseries.csv to an uninterrupted run.
-Then, on law A / gear5: SIGINT and SIGTERM stop with 130 / 143 and a resume
+gives byte-identical cycles.csv and timeseries.csv to an uninterrupted run;
+with [output] micro and vtk on, every file in micro/ and vtk/ too. Then, on law A / gear5: SIGINT and SIGTERM stop with 130 / 143 and a resume
 line; damaged checkpoints (bit flip, truncation, other format version) are
 refused, naming the next older valid one, which --checkpoint then resumes
 from, identically; a full disk (RLIMIT_FSIZE) stops the run with the path in
@@ -72,6 +72,14 @@ def same_output(a, b):
     return all((a / f).read_bytes() == (b / f).read_bytes() for f in ("cycles.csv", "timeseries.csv"))
 
 
+def same_tree(a, b, sub):
+    """Every file under a/sub and b/sub: the same names and the same bytes. Returns (ok, how many, differing)."""
+    files = sorted(p.relative_to(a) for p in (a / sub).rglob("*") if p.is_file())
+    other = sorted(p.relative_to(b) for p in (b / sub).rglob("*") if p.is_file())
+    differing = [str(f) for f in files if f not in other or (a / f).read_bytes() != (b / f).read_bytes()]
+    return files == other and not differing and len(files) > 0, len(files), differing
+
+
 def kill_at_random(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
     """Starts cmd, waits until a checkpoint exists in folder, then a random delay, then sends sig.
     Returns (returncode, stderr, killed: whether the signal came before the run ended)."""
@@ -99,10 +107,11 @@ def kill_fresh_run(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
     return code, err, killed
 
 
-def scene_file(work, name, law, scheme, every=1, rows=100):
+def scene_file(work, name, law, scheme, every=1, rows=100, output=""):
+    """output: more [output] keys (the table BASE ends with)."""
     path = work / f"{name}.toml"
     cycles = 2 if scheme.startswith("cvode") else 3  # CVODE: ~20× the cost per step here
-    path.write_text(BASE.format(scheme=scheme, every=every, rows=rows, cycles=cycles, **LAWS[law]))
+    path.write_text(BASE.format(scheme=scheme, every=every, rows=rows, cycles=cycles, **LAWS[law]) + output)
     return path
 
 
@@ -141,9 +150,49 @@ def main():
             check(r.returncode == 0, f"{case}: final resume {r.stderr.strip()}")
             check(same_output(ref, vic), f"{case}: resumed run's cycles.csv and timeseries.csv byte-identical")
 
+    # Micromechanics and ParaView output: their state is in the checkpoint too.
+    prepared = a.work / "prepared_A.toml"
+    scene = scene_file(a.work, "A_micro", "A", "gear5", rows=20,
+                       output="micro = true\nvtk = true\nmicro_every = 1\nmicro_tracked = 5\n")
+    ref, vic = a.work / "ref_A_micro", a.work / "vic_A_micro"
+    t0 = time.monotonic()
+    r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(ref), "--quiet")
+    duration = time.monotonic() - t0
+    check(r.returncode == 0, f"micro + vtk: uninterrupted run ({duration:.1f} s) {r.stderr.strip()}")
+    cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
+    code, err, killed = kill_fresh_run(cmd, (0, 0.8 * duration), rng, vic)
+    check(killed and code == -signal.SIGKILL, f"micro + vtk: killed with SIGKILL mid-run (code {code})")
+    r = run(sprat, "ratchet", "--resume", str(vic), "--quiet")
+    check(r.returncode == 0, f"micro + vtk: resume {r.stderr.strip()}")
+    check(same_output(ref, vic), "micro + vtk: resumed run's cycles.csv and timeseries.csv byte-identical")
+    for sub in ("micro", "vtk"):
+        ok, n, differing = same_tree(ref, vic, sub)
+        check(ok, f"micro + vtk: the resumed run's {sub}/ files byte-identical ({n} files; differing: {differing})")
+    # SIGINT early (mostly in cycle 1, while every pair's trajectory is still buffered): the
+    # checkpoint written on the signal holds that buffer.
+    code, err, killed = kill_fresh_run(cmd, (0, 0.3 * duration), rng, vic, signal.SIGINT)
+    r = run(sprat, "ratchet", "--resume", str(vic), "--quiet")
+    same = all(same_tree(ref, vic, sub)[0] for sub in ("micro", "vtk"))
+    check(killed and code == 130 and r.returncode == 0 and same_output(ref, vic) and same,
+          f"micro + vtk: stopped by SIGINT ({err.strip()!r}) and resumed: identical output")
+    # A scene whose micro / vtk keys were changed after the run started is refused.
+    off = ("\nmicro = true\n", "\nmicro = false\n"), ("\nvtk = true\n", "\nvtk = false\n")
+    for name, source, edits in (("micro turned off", ref, off[:1]), ("both turned off", ref, off),
+                                ("micro turned on", a.work / "ref_A_gear5", (off[0][::-1],))):
+        edited = a.work / "edited"
+        shutil.rmtree(edited, ignore_errors=True)
+        shutil.copytree(source, edited)
+        text = (edited / "scene.toml").read_text()
+        found = all(old in text for old, _ in edits)
+        for old, new in edits:
+            text = text.replace(old, new)
+        (edited / "scene.toml").write_text(text)
+        r = run(sprat, "ratchet", "--resume", str(edited), "--cycles", "4", "--quiet")
+        check(found and r.returncode == 2 and "[output] micro / vtk must be as when the run started" in r.stderr,
+              f"resume refused after {name}: {r.stderr.strip()!r}")
+
     # Law A, gear5: signals, damaged checkpoints, full disk, runs without checkpoints.
     scene = a.work / "A_gear5.toml"
-    prepared = a.work / "prepared_A.toml"
     ref = a.work / "ref_A_gear5"
     for sig, code_expected in ((signal.SIGINT, 130), (signal.SIGTERM, 143)):
         vic = a.work / f"sig_{sig.name}"

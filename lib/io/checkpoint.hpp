@@ -108,6 +108,7 @@ class CheckpointReader {
     bytes(s.data(), s.size());
   }
   const std::filesystem::path& path() const { return path_; }
+  bool at_end() const { return at_ == payload_.size(); }
   // Throws CheckpointError "<path>: <what>".
   [[noreturn]] void fail(const std::string& what) const;
 

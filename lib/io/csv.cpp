@@ -80,9 +80,15 @@ CsvFile& CsvFile::operator=(CsvFile&& o) noexcept {
   return *this;
 }
 
-void CsvFile::row(std::initializer_list<double> values) { row({}, values); }
+void CsvFile::row(std::initializer_list<double> values) { row({}, std::span<const double>(values.begin(), values.size())); }
 
 void CsvFile::row(std::string_view label, std::initializer_list<double> values) {
+  row(label, std::span<const double>(values.begin(), values.size()));
+}
+
+void CsvFile::row(std::span<const double> values) { row({}, values); }
+
+void CsvFile::row(std::string_view label, std::span<const double> values) {
   if (!file_) throw IoError(path_ + ": not open (an earlier write failed)");
   line_.assign(label);
   bool first = label.empty();

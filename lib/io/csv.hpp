@@ -35,6 +35,8 @@ class CsvFile {
   void row(std::initializer_list<double> values);
   // A row whose first column is text (written as is: no commas or quotes).
   void row(std::string_view label, std::initializer_list<double> values);
+  void row(std::span<const double> values);
+  void row(std::string_view label, std::span<const double> values);
   // Throw IoError naming the file when the disk refuses. After a failure the
   // file is cut back to its end at the last successful flush, so it never
   // ends in half a row.

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 
 #include <fmt/format.h>
+
+#include "io/checkpoint.hpp"
 
 namespace sprat {
 
@@ -30,9 +33,23 @@ std::vector<std::pair<int, int>> particle_pairs(const std::vector<ContactRecord>
 
 std::string numbered(const char* stem, int cycle, const char* ext) { return fmt::format("{}_{:06d}.{}", stem, cycle, ext); }
 
+// The files that grow through the run (in micro/), and their columns.
+constexpr const char* kDistributions = "distributions.csv";
+constexpr const char* kFabric = "fabric.csv";
+constexpr const char* kOrientation = "sliding_orientation.csv";
+constexpr const char* kTracks = "tracked_contacts.csv";
+constexpr const char* kDistributionColumns[] = {"kind", "cycle", "bin_lo", "bin_hi", "count"};
+constexpr const char* kFabricColumns[] = {"phase", "cycle", "t_end", "contacts", "F_xx", "F_xy", "F_yy", "sliding",
+                                          "Fs_xx", "Fs_xy", "Fs_yy", "coordination", "slid_fraction",
+                                          "eq7_coefficient", "eq7_n_s", "eq7_r2", "eq7_vertical_coefficient",
+                                          "eq7_vertical_n_s", "eq7_vertical_r2", "fourier_c0", "fourier_cos2",
+                                          "fourier_sin2"};
+constexpr const char* kOrientationColumns[] = {"phase", "cycle", "phi_lo", "phi_hi", "count", "omega"};
+constexpr const char* kTrackColumns[] = {"t", "cycle", "i", "j", "touching", "fn", "ft", "tan_eta", "sliding", "xi"};
+
 }  // namespace
 
-MicroOutput::MicroOutput(const World& world, const Scene& scene, const fs::path& dir)
+MicroOutput::MicroOutput(const World& world, const Scene& scene, const fs::path& dir, Mode mode)
     : world_(world),
       micro_dir_(dir / "micro"),
       vtk_dir_(dir / "vtk"),
@@ -45,6 +62,7 @@ MicroOutput::MicroOutput(const World& world, const Scene& scene, const fs::path&
       start_step_(world.steps()),
       steps_per_cycle_(std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(2 * scene.loading.period / world.dt())))),
       slip_(scene.contact.tangential == "none" ? 0.0 : scene.contact.k_t, length_scale(scene, world.particles())) {
+  if (mode == Mode::resume) return;
   const Particles& P = world.particles();
   start_position_.assign(P.position.begin(), P.position.end());
   start_angle_.assign(P.angle.begin(), P.angle.end());
@@ -52,19 +70,10 @@ MicroOutput::MicroOutput(const World& world, const Scene& scene, const fs::path&
   cycle_angle_ = start_angle_;
   if (micro_) {
     fs::create_directories(micro_dir_);
-    distributions_.emplace((micro_dir_ / "distributions.csv").string(),
-                           std::initializer_list<const char*>{"kind", "cycle", "bin_lo", "bin_hi", "count"});
-    fabric_.emplace((micro_dir_ / "fabric.csv").string(),
-                    std::initializer_list<const char*>{"phase", "cycle", "t_end", "contacts", "F_xx", "F_xy", "F_yy",
-                                                       "sliding", "Fs_xx", "Fs_xy", "Fs_yy", "coordination", "slid_fraction",
-                                                       "eq7_coefficient", "eq7_n_s", "eq7_r2", "eq7_vertical_coefficient",
-                                                       "eq7_vertical_n_s", "eq7_vertical_r2", "fourier_c0",
-                                                       "fourier_cos2", "fourier_sin2"});
-    orientation_.emplace((micro_dir_ / "sliding_orientation.csv").string(),
-                         std::initializer_list<const char*>{"phase", "cycle", "phi_lo", "phi_hi", "count", "omega"});
-    tracks_.emplace((micro_dir_ / "tracked_contacts.csv").string(),
-                    std::initializer_list<const char*>{"t", "cycle", "i", "j", "touching", "fn", "ft", "tan_eta",
-                                                       "sliding", "xi"});
+    distributions_.emplace(micro_file(kDistributions), kDistributionColumns);
+    fabric_.emplace(micro_file(kFabric), kFabricColumns);
+    orientation_.emplace(micro_file(kOrientation), kOrientationColumns);
+    tracks_.emplace(micro_file(kTracks), kTrackColumns);
   }
   if (vtk_) {
     fs::create_directories(vtk_dir_);
@@ -142,10 +151,16 @@ void MicroOutput::observe(double time) {
   }
 }
 
-void MicroOutput::write_track_row(const TrackRow& r) {
-  tracks_->row({r.t, double(r.cycle), double(r.i), double(r.j), r.touching ? 1.0 : 0.0, r.fn, r.ft, r.tan_eta,
-                r.sliding ? 1.0 : 0.0, r.xi});
+std::array<double, 10> MicroOutput::track_columns(const TrackRow& r) {
+  return {r.t, double(r.cycle), double(r.i), double(r.j), r.touching ? 1.0 : 0.0, r.fn, r.ft, r.tan_eta,
+          r.sliding ? 1.0 : 0.0, r.xi};
 }
+
+MicroOutput::TrackRow MicroOutput::track_row(const std::array<double, 10>& c) {
+  return {c[0], int(c[1]), int(c[2]), int(c[3]), c[4] != 0, c[5], c[6], c[7], c[8] != 0, c[9]};
+}
+
+void MicroOutput::write_track_row(const TrackRow& r) { tracks_->row(track_columns(r)); }
 
 // The half-cycle's rows: fabric of the touching contacts at its last sample
 // and of the contacts that slid at any of its samples, Ω^s and its eq. 7 fit.
@@ -195,6 +210,114 @@ void MicroOutput::cycle_done(const CycleRow& r, double, std::uint64_t) {
     fabric_->flush();
     orientation_->flush();
     tracks_->flush();
+  }
+}
+
+// A cycle-1 row in a checkpoint: its columns, as written to the CSV.
+using SavedTrackRow = std::array<double, 10>;
+
+void MicroOutput::save(CheckpointWriter& out) {
+  out.section("MICR");
+  out.put<std::int32_t>(micro_);
+  out.put<std::int32_t>(vtk_);
+  out.put(start_step_);
+  out.put(last_observed_step_);
+  out.put(start_position_);
+  out.put(cycle_position_);
+  out.put(start_angle_);
+  out.put(cycle_angle_);
+  out.put<std::int32_t>(half_);
+  out.put<std::int32_t>(half_seen_);
+  std::vector<std::pair<int, int>> keys;
+  std::vector<Vec2> normals;
+  for (const auto& [pair, n] : sliding_in_half_) {
+    keys.push_back(pair);
+    normals.push_back(n);
+  }
+  out.put(keys);
+  out.put(normals);
+  out.put(last_normals_);
+  out.put(last_coordination_);
+  slip_.save(out);
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> counts;
+  for (const auto& [pair, count] : first_cycle_sliding_) {
+    pairs.push_back(pair);
+    counts.push_back(count);
+  }
+  out.put(pairs);
+  out.put(counts);
+  std::vector<SavedTrackRow> rows;
+  rows.reserve(first_cycle_rows_.size());
+  for (const TrackRow& r : first_cycle_rows_) rows.push_back(track_columns(r));
+  out.put(rows);
+  out.put(tracked_);
+  out.put<std::int32_t>(tracked_chosen_);
+  out.section("MCSV");
+  for (std::optional<CsvFile>* f : {&distributions_, &fabric_, &orientation_, &tracks_}) {
+    if (!*f) continue;
+    (*f)->sync();
+    out.put((*f)->bytes());
+  }
+  for (const std::optional<PvdCollection>* p : {&particles_pvd_, &contacts_pvd_})
+    if (*p) (*p)->save(out);
+}
+
+void MicroOutput::restore(CheckpointReader& in) {
+  const char* keys_changed = "; the scene's [output] micro / vtk must be as when the run started";
+  if (in.at_end()) in.fail(std::string("holds no micromechanics state (the run started without micro or vtk)") + keys_changed);
+  in.section("MICR");
+  const bool micro = in.get<std::int32_t>() != 0, vtk = in.get<std::int32_t>() != 0;
+  if (micro != micro_ || vtk != vtk_)
+    in.fail(fmt::format("was written with micro = {}, vtk = {}{}", micro, vtk, keys_changed));
+  in.get(start_step_);
+  in.get(last_observed_step_);
+  in.get(start_position_);
+  in.get(cycle_position_);
+  in.get(start_angle_);
+  in.get(cycle_angle_);
+  half_ = in.get<std::int32_t>();
+  half_seen_ = in.get<std::int32_t>() != 0;
+  std::vector<std::pair<int, int>> keys;
+  std::vector<Vec2> normals;
+  in.get(keys);
+  in.get(normals);
+  if (keys.size() != normals.size()) in.fail("micromechanics: sliding pairs and normals differ in number");
+  sliding_in_half_.clear();
+  for (std::size_t k = 0; k < keys.size(); ++k) sliding_in_half_.emplace(keys[k], normals[k]);
+  in.get(last_normals_);
+  in.get(last_coordination_);
+  slip_.restore(in);
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> counts;
+  in.get(pairs);
+  in.get(counts);
+  if (pairs.size() != counts.size()) in.fail("micromechanics: cycle-1 pairs and counts differ in number");
+  first_cycle_sliding_.clear();
+  for (std::size_t k = 0; k < pairs.size(); ++k) first_cycle_sliding_.emplace(pairs[k], counts[k]);
+  std::vector<SavedTrackRow> rows;
+  in.get(rows);
+  first_cycle_rows_.clear();
+  for (const SavedTrackRow& c : rows) first_cycle_rows_.push_back(track_row(c));
+  in.get(tracked_);
+  tracked_chosen_ = in.get<std::int32_t>() != 0;
+  if (start_position_.size() != world_.particles().size())
+    in.fail(fmt::format("micromechanics: {} reference positions for {} particles", start_position_.size(),
+                        world_.particles().size()));
+  in.section("MCSV");
+  if (micro_) {
+    const auto bytes = [&] { return in.get<std::uint64_t>(); };
+    const std::uint64_t d = bytes(), f = bytes(), o = bytes(), t = bytes();
+    distributions_ = CsvFile::resume(micro_file(kDistributions), kDistributionColumns, d);
+    fabric_ = CsvFile::resume(micro_file(kFabric), kFabricColumns, f);
+    orientation_ = CsvFile::resume(micro_file(kOrientation), kOrientationColumns, o);
+    tracks_ = CsvFile::resume(micro_file(kTracks), kTrackColumns, t);
+  }
+  if (vtk_) {
+    particles_pvd_.emplace((vtk_dir_ / "particles.pvd").string());
+    contacts_pvd_.emplace((vtk_dir_ / "contacts.pvd").string());
+    particles_pvd_->restore(in);
+    contacts_pvd_->restore(in);
   }
 }
 

@@ -16,10 +16,12 @@
 // A half-cycle runs over t ∈ (h t0, (h+1) t0] (counted in steps as run_cycles
 // does); even h load (|q| grows), odd h unload. Sliding is seen only at sample times, so a contact that slides
 // between two samples only is missed: output.every sets the resolution.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "io/csv.hpp"
@@ -31,12 +33,19 @@ namespace sprat {
 
 class MicroOutput : public CycleObserver {
  public:
-  // Call right before run_cycles: the state now is the start of cycling.
-  // Creates dir/micro and/or dir/vtk.
-  MicroOutput(const World& world, const Scene& scene, const std::filesystem::path& dir);
+  // create: call right before run_cycles, the state now is the start of
+  // cycling; creates dir/micro and/or dir/vtk and writes snapshot 0.
+  // resume: writes nothing until restore() has read the state and cut the
+  // files back to the checkpoint.
+  enum class Mode { create, resume };
+  MicroOutput(const World& world, const Scene& scene, const std::filesystem::path& dir, Mode mode = Mode::create);
 
   void sample(const Measurement& m) override;
   void cycle_done(const CycleRow& r, double wall_seconds, std::uint64_t steps) override;
+  // Checkpoints: references, the half-cycle being collected, slip, the
+  // cycle-1 buffer, tracked pairs, file cursors and .pvd entries.
+  void save(CheckpointWriter& out) override;
+  void restore(CheckpointReader& in) override;
 
   const std::vector<std::pair<int, int>>& tracked() const { return tracked_; }
 
@@ -56,6 +65,9 @@ class MicroOutput : public CycleObserver {
   void write_particles(const World& world, const std::vector<ContactRecord>& contacts, int cycle);
   void write_vtk(const World& world, const std::vector<ContactRecord>& contacts, int cycle, double time);
   void write_track_row(const TrackRow& r);
+  static std::array<double, 10> track_columns(const TrackRow& r);  // as the CSV columns
+  static TrackRow track_row(const std::array<double, 10>& columns);
+  std::string micro_file(const char* name) const { return (micro_dir_ / name).string(); }
   int half_cycle_of() const;
 
   const World& world_;

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "io/checkpoint.hpp"
 #include "io/csv.hpp"
 
 namespace sprat {
@@ -101,6 +102,27 @@ void write_lines_vtp(const std::string& path, std::span<const Vec2> points, std:
 
 void PvdCollection::add(double time, const std::string& file) {
   entries_.emplace_back(time, file);
+  write();
+}
+
+void PvdCollection::save(CheckpointWriter& out) const {
+  out.put<std::uint64_t>(entries_.size());
+  for (const auto& [t, f] : entries_) {
+    out.put(t);
+    out.put(f);
+  }
+}
+
+void PvdCollection::restore(CheckpointReader& in) {
+  entries_.resize(in.get<std::uint64_t>());
+  for (auto& [t, f] : entries_) {
+    in.get(t);
+    in.get(f);
+  }
+  write();
+}
+
+void PvdCollection::write() const {
   std::string o = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n";
   for (const auto& [t, f] : entries_)
     fmt::format_to(std::back_inserter(o), "    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);

@@ -16,6 +16,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 // One array of cell data: `components` values per cell, cell after cell.
 struct VtkCellField {
   std::string name;
@@ -39,8 +42,13 @@ class PvdCollection {
  public:
   explicit PvdCollection(std::string path) : path_(std::move(path)) {}
   void add(double time, const std::string& file);
+  // Checkpoints: the entries. restore() rewrites the file, dropping entries
+  // a stopped run added after the checkpoint.
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
 
  private:
+  void write() const;
   std::string path_;
   std::vector<std::pair<double, std::string>> entries_;
 };

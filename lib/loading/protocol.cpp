@@ -164,6 +164,9 @@ class CyclicRun {
     if (in.get<std::uint64_t>() != per_cycle_) in.fail("its cycle length (steps per cycle) differs from the scene's");
     cycles_ = cycles.value_or(in.get<int>());
     observer_.restore(in);
+    if (!in.at_end())
+      in.fail("holds output state this scene does not write (the run started with [output] micro or vtk on?); the "
+              "scene's [output] micro / vtk must be as when the run started");
   }
 
   // A file the run cannot write (disk full, folder gone) stops it: one more

@@ -9,6 +9,7 @@
 #include <Eigen/LU>
 
 #include "geometry/clipping.hpp"
+#include "io/checkpoint.hpp"
 
 namespace sprat {
 
@@ -283,6 +284,33 @@ void SlipTracker::update(const World& world, std::span<const ContactRecord> cont
 double SlipTracker::slip(int i, int j) const {
   const auto it = pairs_.find({i, j});
   return it == pairs_.end() ? 0.0 : it->second.xi / length_;
+}
+
+namespace {
+// One pair of SlipTracker in a checkpoint: no padding bytes.
+struct SavedSlip {
+  std::int32_t i, j;
+  double xi, elastic;
+  std::int32_t elastic_valid, touching;
+};
+}  // namespace
+
+void SlipTracker::save(CheckpointWriter& out) const {
+  std::vector<SavedSlip> v;
+  v.reserve(pairs_.size());
+  for (const auto& [key, s] : pairs_) v.push_back({key.first, key.second, s.xi, s.elastic, s.elastic_valid, s.touching});
+  out.put(v);
+  out.put(position_);
+  out.put(angle_);
+}
+
+void SlipTracker::restore(CheckpointReader& in) {
+  std::vector<SavedSlip> v;
+  in.get(v);
+  pairs_.clear();
+  for (const SavedSlip& s : v) pairs_[{s.i, s.j}] = {s.xi, s.elastic, s.elastic_valid != 0, s.touching != 0};
+  in.get(position_);
+  in.get(angle_);
 }
 
 std::vector<std::pair<int, int>> most_frequent(const std::map<std::pair<int, int>, int>& counts, int k) {

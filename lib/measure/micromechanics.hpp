@@ -31,6 +31,9 @@
 
 namespace sprat {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct ContactRecord {
   int i = 0, j = 0;  // j < 0: wall −1 − j
   Vec2 normal = Vec2::Zero();
@@ -137,6 +140,9 @@ class SlipTracker {
   void update(const World& world, std::span<const ContactRecord> contacts);
   // ξ of the pair in units of ℓ (0 if never seen).
   double slip(int i, int j) const;
+  // Checkpoints: every pair's slip and the positions of the last sample.
+  void save(CheckpointWriter& out) const;
+  void restore(CheckpointReader& in);
 
  private:
   struct PairSlip {
