@@ -14,6 +14,7 @@
 #include "bench/speed.hpp"
 #include "bench/stability.hpp"
 #include "bench/throughput.hpp"
+#include "io/csv.hpp"
 #include "io/sample_file.hpp"
 #include "io/scene.hpp"
 
@@ -144,7 +145,7 @@ int bench_accuracy(const AccuracyOptions& o) {
   const std::string path = o.out + "/workprecision.csv";
   if (!o.force && std::filesystem::exists(path))
     throw SceneError(path + " exists: pass --force to overwrite it");
-  std::filesystem::create_directories(o.out);
+  create_folder(o.out);
   AccuracySettings settings;
   settings.cycle_scene = small_sample();
   settings.cycle_scene.loading.period = 0.005;  // tests/data/small.toml's short cycle
@@ -278,7 +279,7 @@ int bench_speed(const SpeedOptions& o) {
     if (o.sizes == SpeedOptions{}.sizes) s.sizes = {400, 1600};
     if (o.steps == 0) s.steps = 200;
   }
-  std::filesystem::create_directories(o.out);
+  create_folder(o.out);
   const std::string path = o.out + "/speed.csv";
   if (!o.json)
     std::cout << fmt::format("# {}, walls held, the LAMMPS peer's packings (lib/bench/speed.hpp); phases in % of the "

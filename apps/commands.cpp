@@ -44,7 +44,7 @@ void refuse_overwrite(const std::string& path, bool force) {
 
 void make_parent(const std::string& path) {
   const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
+  if (!parent.empty()) create_folder(parent.string());
 }
 
 std::string conventions(const Scene& s) {
@@ -175,7 +175,7 @@ CheckpointSettings checkpoint_settings(const Scene& s, const fs::path& dir) {
 // world holds a prepared sample already) and its result, the cycles.
 std::unique_ptr<RatchetOutput> run_experiment(World& world, const Scene& scene, const fs::path& dir, bool prepare,
                                               const Options& o) {
-  fs::create_directories(dir);
+  create_folder(dir.string());
   fs::remove_all(checkpoint_folder(dir));  // a fresh run: checkpoints of an earlier one would mix in
   write_text_file((dir / "scene.toml").string(), write_scene(scene, conventions(scene)));
   if (prepare) {
@@ -438,7 +438,7 @@ int compare(const Options& o) {
     scenes.push_back(model_scene(base, model));
     (void)World::from_scene(scenes.back());
   }
-  fs::create_directories(dir);
+  create_folder(dir.string());
   write_text_file((dir / "scene.toml").string(), write_scene(base, conventions(base)));
   std::vector<ModelSummary> summaries;
   for (std::size_t k = 0; k < scenes.size(); ++k) {

@@ -9,8 +9,9 @@ with [output] micro and vtk on, every file in micro/ and vtk/ too. Then, on law 
 line; damaged checkpoints (bit flip, truncation, other format version) are
 refused, naming the next older valid one, which --checkpoint then resumes
 from, identically; a full disk (RLIMIT_FSIZE) stops the run with the path in
-the message and leaves CSV files that end on a whole row; and checkpoints do
-not change a fixed-step run (checkpoint_every = 0 gives the same bytes).
+the message and leaves CSV files that end on a whole row; an output folder
+that cannot be created, or a checkpoint folder replaced by a file mid-run,
+stops the run naming the path; and checkpoints do not change a fixed-step run (checkpoint_every = 0 gives the same bytes).
 
 usage: kill_and_resume.py SPRAT WORKDIR [--seed S]
 """
@@ -238,6 +239,28 @@ def main():
         whole = text.endswith("\n") and len({row.count(",") for row in rows}) <= 1
         check(whole, f"full disk: {f} ends on a whole row ({len(rows)} rows)")
     check(not list((full / "checkpoints").glob("*.tmp")), "full disk: no half-written checkpoint left")
+
+    # An output folder that cannot be created (its path runs through a file) is named.
+    (a.work / "a_file").write_text("")
+    r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(a.work / "a_file" / "run"), "--quiet")
+    check(r.returncode == 1 and f"{a.work / 'a_file' / 'run'}: cannot create the output folder: Not a directory" in r.stderr,
+          f"output folder through a file: exit {r.returncode}, {r.stderr.strip()!r}")
+    # The checkpoint folder turned into a file mid-run: the run stops, naming it, and says what is left.
+    gone = a.work / "gone"
+    shutil.rmtree(gone, ignore_errors=True)
+    p = subprocess.Popen([sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(gone), "--quiet"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    first = gone / "checkpoints" / "step-000000001000.ckpt"
+    while p.poll() is None and not first.exists():
+        time.sleep(0.005)
+    replaced = p.poll() is None
+    if replaced:
+        shutil.rmtree(gone / "checkpoints")
+        (gone / "checkpoints").write_text("")
+    _, err = p.communicate()
+    check(not replaced or (p.returncode == 1 and f"{gone / 'checkpoints'}: cannot create the output folder" in err
+                           and "no checkpoint to resume from" in err),
+          f"checkpoint folder replaced by a file mid-run (replaced in time: {replaced}): exit {p.returncode}, {err.strip()!r}")
 
     for scheme in ("gear5", "verlet"):
         plain = a.work / f"plain_{scheme}"

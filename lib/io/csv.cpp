@@ -22,6 +22,12 @@ std::string header_line(std::span<const char* const> columns) {
 }
 }  // namespace
 
+void create_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir + ": cannot create the output folder: " + ec.message());
+}
+
 CsvFile::CsvFile(const std::string& path, std::initializer_list<const char*> columns)
     : CsvFile(path, std::span<const char* const>(columns.begin(), columns.size())) {}
 

@@ -17,6 +17,10 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Creates an output folder and its parents; IoError naming the folder and
+// the reason (a path through a file, a read-only file system, …).
+void create_folder(const std::string& dir);
+
 class CsvFile {
  public:
   CsvFile() = default;

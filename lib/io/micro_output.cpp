@@ -69,14 +69,14 @@ MicroOutput::MicroOutput(const World& world, const Scene& scene, const fs::path&
   cycle_position_ = start_position_;
   cycle_angle_ = start_angle_;
   if (micro_) {
-    fs::create_directories(micro_dir_);
+    create_folder(micro_dir_.string());
     distributions_.emplace(micro_file(kDistributions), kDistributionColumns);
     fabric_.emplace(micro_file(kFabric), kFabricColumns);
     orientation_.emplace(micro_file(kOrientation), kOrientationColumns);
     tracks_.emplace(micro_file(kTracks), kTrackColumns);
   }
   if (vtk_) {
-    fs::create_directories(vtk_dir_);
+    create_folder(vtk_dir_.string());
     particles_pvd_.emplace((vtk_dir_ / "particles.pvd").string());
     contacts_pvd_.emplace((vtk_dir_ / "contacts.pvd").string());
   }

@@ -244,7 +244,7 @@ class CyclicRun {
     out.put(per_cycle_);
     out.put(cycles_);
     observer_.save(out);  // after the state: the files are durable before the checkpoint names their sizes
-    std::filesystem::create_directories(checkpoint_folder(checkpoints_.run_dir));
+    create_folder(checkpoint_folder(checkpoints_.run_dir).string());
     std::filesystem::path path = checkpoint_path(checkpoints_.run_dir, world_.steps());
     out.commit(path);
     prune_checkpoints(checkpoints_.run_dir, checkpoints_.keep);
