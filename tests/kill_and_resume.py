@@ -108,6 +108,19 @@ def kill_fresh_run(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
     return code, err, killed
 
 
+def reference_then_kill(sprat, scene, prepared, ref, vic, case, rng):
+    """An uninterrupted run into ref, then the same run into vic killed with SIGKILL mid-run.
+    Returns (the reference run's duration, the run command)."""
+    t0 = time.monotonic()
+    r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(ref), "--quiet")
+    duration = time.monotonic() - t0
+    check(r.returncode == 0, f"{case}: uninterrupted run ({duration:.1f} s) {r.stderr.strip()}")
+    cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
+    code, err, killed = kill_fresh_run(cmd, (0, 0.8 * duration), rng, vic)
+    check(killed and code == -signal.SIGKILL, f"{case}: killed with SIGKILL mid-run (code {code})")
+    return duration, cmd
+
+
 def scene_file(work, name, law, scheme, every=1, rows=100, output=""):
     """output: more [output] keys (the table BASE ends with)."""
     path = work / f"{name}.toml"
@@ -137,13 +150,7 @@ def main():
             case = f"law {law}, {scheme}"
             scene = scene_file(a.work, f"{law}_{scheme}", law, scheme)
             ref, vic = a.work / f"ref_{law}_{scheme}", a.work / f"vic_{law}_{scheme}"
-            t0 = time.monotonic()
-            r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(ref), "--quiet")
-            duration = time.monotonic() - t0
-            check(r.returncode == 0, f"{case}: uninterrupted run ({duration:.1f} s) {r.stderr.strip()}")
-            cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
-            code, err, killed = kill_fresh_run(cmd, (0, 0.8 * duration), rng, vic)
-            check(killed and code == -signal.SIGKILL, f"{case}: killed with SIGKILL mid-run (code {code})")
+            duration, _ = reference_then_kill(sprat, scene, prepared, ref, vic, case, rng)
             resume = [sprat, "ratchet", "--resume", str(vic), "--quiet"]
             code, err, killed2 = kill_at_random(resume, (0, 0.5 * duration), rng, vic)
             check(code in (0, -signal.SIGKILL), f"{case}: first resume (killed again: {killed2}) {err.strip()}")
@@ -156,13 +163,7 @@ def main():
     scene = scene_file(a.work, "A_micro", "A", "gear5", rows=20,
                        output="micro = true\nvtk = true\nmicro_every = 1\nmicro_tracked = 5\n")
     ref, vic = a.work / "ref_A_micro", a.work / "vic_A_micro"
-    t0 = time.monotonic()
-    r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(ref), "--quiet")
-    duration = time.monotonic() - t0
-    check(r.returncode == 0, f"micro + vtk: uninterrupted run ({duration:.1f} s) {r.stderr.strip()}")
-    cmd = [sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(vic), "--quiet"]
-    code, err, killed = kill_fresh_run(cmd, (0, 0.8 * duration), rng, vic)
-    check(killed and code == -signal.SIGKILL, f"micro + vtk: killed with SIGKILL mid-run (code {code})")
+    duration, cmd = reference_then_kill(sprat, scene, prepared, ref, vic, "micro + vtk", rng)
     r = run(sprat, "ratchet", "--resume", str(vic), "--quiet")
     check(r.returncode == 0, f"micro + vtk: resume {r.stderr.strip()}")
     check(same_output(ref, vic), "micro + vtk: resumed run's cycles.csv and timeseries.csv byte-identical")

@@ -216,6 +216,30 @@ void MicroOutput::cycle_done(const CycleRow& r, double, std::uint64_t) {
 // A cycle-1 row in a checkpoint: its columns, as written to the CSV.
 using SavedTrackRow = std::array<double, 10>;
 
+// A map keyed by particle pairs in a checkpoint: its keys, then its values.
+template <class V>
+void put_map(CheckpointWriter& out, const std::map<std::pair<int, int>, V>& m) {
+  std::vector<std::pair<int, int>> keys;
+  std::vector<V> values;
+  for (const auto& [key, value] : m) {
+    keys.push_back(key);
+    values.push_back(value);
+  }
+  out.put(keys);
+  out.put(values);
+}
+
+template <class V>
+void get_map(CheckpointReader& in, std::map<std::pair<int, int>, V>& m) {
+  std::vector<std::pair<int, int>> keys;
+  std::vector<V> values;
+  in.get(keys);
+  in.get(values);
+  if (keys.size() != values.size()) in.fail("micromechanics: a map's keys and values differ in number");
+  m.clear();
+  for (std::size_t k = 0; k < keys.size(); ++k) m.emplace(keys[k], values[k]);
+}
+
 void MicroOutput::save(CheckpointWriter& out) {
   out.section("MICR");
   out.put<std::int32_t>(micro_);
@@ -228,25 +252,11 @@ void MicroOutput::save(CheckpointWriter& out) {
   out.put(cycle_angle_);
   out.put<std::int32_t>(half_);
   out.put<std::int32_t>(half_seen_);
-  std::vector<std::pair<int, int>> keys;
-  std::vector<Vec2> normals;
-  for (const auto& [pair, n] : sliding_in_half_) {
-    keys.push_back(pair);
-    normals.push_back(n);
-  }
-  out.put(keys);
-  out.put(normals);
+  put_map(out, sliding_in_half_);
   out.put(last_normals_);
   out.put(last_coordination_);
   slip_.save(out);
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<int> counts;
-  for (const auto& [pair, count] : first_cycle_sliding_) {
-    pairs.push_back(pair);
-    counts.push_back(count);
-  }
-  out.put(pairs);
-  out.put(counts);
+  put_map(out, first_cycle_sliding_);
   std::vector<SavedTrackRow> rows;
   rows.reserve(first_cycle_rows_.size());
   for (const TrackRow& r : first_cycle_rows_) rows.push_back(track_columns(r));
@@ -278,23 +288,11 @@ void MicroOutput::restore(CheckpointReader& in) {
   in.get(cycle_angle_);
   half_ = in.get<std::int32_t>();
   half_seen_ = in.get<std::int32_t>() != 0;
-  std::vector<std::pair<int, int>> keys;
-  std::vector<Vec2> normals;
-  in.get(keys);
-  in.get(normals);
-  if (keys.size() != normals.size()) in.fail("micromechanics: sliding pairs and normals differ in number");
-  sliding_in_half_.clear();
-  for (std::size_t k = 0; k < keys.size(); ++k) sliding_in_half_.emplace(keys[k], normals[k]);
+  get_map(in, sliding_in_half_);
   in.get(last_normals_);
   in.get(last_coordination_);
   slip_.restore(in);
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<int> counts;
-  in.get(pairs);
-  in.get(counts);
-  if (pairs.size() != counts.size()) in.fail("micromechanics: cycle-1 pairs and counts differ in number");
-  first_cycle_sliding_.clear();
-  for (std::size_t k = 0; k < pairs.size(); ++k) first_cycle_sliding_.emplace(pairs[k], counts[k]);
+  get_map(in, first_cycle_sliding_);
   std::vector<SavedTrackRow> rows;
   in.get(rows);
   first_cycle_rows_.clear();
