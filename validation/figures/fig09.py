@@ -106,7 +106,8 @@ def plot(cases, out_dir):
         targets.append(Target(
             "fig09.coulomb_cone", "every contact force inside the Coulomb cone |f_t| ≤ μ f_n", st,
             f"{count} particle-pair and {count_w} wall contacts over the {len(snaps)} snapshots (N = 0…{last}): "
-            f"largest tan η / μ = 1 {'+' if worst >= 1 else '−'} {abs(worst - 1):.2g}; wall contacts: largest |f_t| − μ_wall f_n = {worst_w:.3g} N; "
+            f"largest tan η / μ = 1 {'+' if worst >= 1 else '−'} {abs(worst - 1):.2g}; wall contacts: largest "
+            f"|f_t| − μ_wall f_n = {worst_w:.3g} N; "
             f"{over} outside", f"no contact with |f_t| > μ f_n (1 + {ROUNDING:g})",
             "the cap is exact; the tolerance is rounding only. Elastic forces (what the cap acts on); "
             "walls against μ_wall", model=m, value=worst))

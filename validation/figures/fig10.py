@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 import _micro
-from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, fmt, label, models_of, plt, save
+from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, label, models_of, plt, save
 
 ORDER = 61
 TITLE = "Fig. 10 — distributions of f_n and of the mobilised angle"

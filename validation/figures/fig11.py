@@ -24,7 +24,7 @@ PAPER = [
 
 INTERMEDIATE = 0.0707  # the paper's "intermediate" amplitude (one of Fig. 12's); the nearest in log is used
 DRAWN = (0.424, 0.0707)
-SIMS = 300
+SIMS = 400
 AXES = {"vertical": math.pi / 2, "+x": 0.0}  # φ's zero: the load axis (the text's reading) or +x
 
 
@@ -52,18 +52,29 @@ def fit(phase, phi, omega, axis):
     return a, r2
 
 
-def _draw(rng, phase, nbins, pairs, axis, isotropic):
-    """Counts of `pairs` sliding pairs drawn from eq. 7's shape (or uniformly), each at ψ and ψ + π."""
-    if isotropic:
-        psi = rng.uniform(0, math.pi, pairs)
-    else:
-        psi = np.zeros(0)
-        while len(psi) < pairs:  # rejection sampling, shape ≤ 2
-            x = rng.uniform(0, math.pi, 4 * pairs)
-            psi = np.concatenate([psi, x[rng.uniform(0, 2, len(x)) < shape(phase, x, axis)]])
-        psi = psi[:pairs]
-    ang = np.concatenate([psi, psi + math.pi])
-    return np.histogram(ang, bins=nbins, range=(0, 2 * math.pi))[0].astype(float)
+def _draws(rng, phase, phi, pairs, axis, isotropic):
+    """SIMS histograms (SIMS × bins) of `pairs` sliding pairs drawn from eq. 7's shape (or uniformly), each pair
+    counted at ψ and ψ + π like the files."""
+    nb = len(phi)
+    fine = (np.arange(3600) + 0.5) * math.pi / 3600  # ψ on [0, π), 0.05° cells
+    prob = np.ones_like(fine) if isotropic else shape(phase, fine, axis)
+    psi = rng.choice(fine, size=(SIMS, pairs), p=prob / prob.sum())
+    width = 2 * math.pi / nb
+    rows = np.repeat(np.arange(SIMS), pairs)
+    h = np.zeros((SIMS, nb))
+    for ang in (psi, psi + math.pi):
+        k = np.minimum((ang.ravel() / width).astype(int), nb - 1)
+        h += np.bincount(rows * nb + k, minlength=SIMS * nb).reshape(SIMS, nb)
+    return h
+
+
+def _r2s(phase, phi, h, axis):
+    """R² of eq. 7's one-coefficient fit of each row of h (R² is scale free: counts stand for Ω)."""
+    g = shape(phase, phi, axis)
+    a = h @ g / (g @ g)
+    res = ((h - a[:, None] * g[None, :]) ** 2).sum(axis=1)
+    tot = ((h - h.mean(axis=1, keepdims=True)) ** 2).sum(axis=1)
+    return np.where(tot > 0, 1 - res / np.where(tot > 0, tot, 1), 0.0)
 
 
 def test_eq7(c, cycle, axis, seed=7):
@@ -74,14 +85,10 @@ def test_eq7(c, cycle, axis, seed=7):
         return None
     rng = np.random.default_rng(seed)
     r2 = {ph: fit(ph, phi, om, axis)[1] for ph, (phi, om, cnt) in hs.items()}
-    sims = {"eq7": [], "iso": []}
-    for kind in sims:
-        for _ in range(SIMS):
-            vals = []
-            for ph, (phi, om, cnt) in hs.items():
-                h = _draw(rng, ph, len(phi), int(round(cnt.sum() / 2)), axis, kind == "iso")
-                vals.append(fit(ph, phi, h, axis)[1])  # R² is scale free: counts stand for Ω
-            sims[kind].append(np.mean(vals))
+    sims = {}
+    for kind in ("eq7", "iso"):
+        sims[kind] = np.mean([_r2s(ph, phi, _draws(rng, ph, phi, int(round(cnt.sum() / 2)), axis, kind == "iso"),
+                                   axis) for ph, (phi, om, cnt) in hs.items()], axis=0)
     q7, q0 = np.quantile(sims["eq7"], 0.05), np.quantile(sims["iso"], 0.95)
     obs = float(np.mean(list(r2.values())))
     if q7 <= q0:
@@ -140,8 +147,9 @@ def plot(cases, out_dir):
             a.tick_params(labelsize=6)
             a.set_rlabel_position(100)
     fig.suptitle("Fig. 11: Ω^s(φ) of the contacts that slid during each half-cycle (bars; φ from +x, the load is "
-                 "vertical) and eq. 7's one-coefficient fit with φ measured from the load axis (line)", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 0.975))
+                 "vertical) and eq. 7's one-coefficient fit with φ measured from the load axis (line)", fontsize=10, y=0.998)
+    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.03, top=1 - 0.85 / (3.6 * len(rows)), hspace=0.5, wspace=0.35)
+    # (fixed margins: tight_layout on 16 polar axes costs seconds)
     save(fig, out_dir, "fig11")
 
     for m in models:
@@ -171,7 +179,8 @@ def plot(cases, out_dir):
             f"cycle 1, φ from the load axis: {line(head, 'vertical')}. Other amplitudes: "
             + "; ".join(line(a, "vertical") for a in amps if a != head)
             + f". φ from +x instead, Δσ = {head:g}: {line(head, '+x')}. Free fit c0 + c cos 2φ + s sin 2φ of cycle 1 "
-            f"(angles from +x; eq. 7 read from the load axis has its maximum at 0° loading, 45° unloading, modulation √(c² + s²)/c0 = 1): "
+            "(angles from +x; eq. 7 read from the load axis has its maximum at 0° loading, 45° unloading, "
+            "modulation √(c² + s²)/c0 = 1): "
             + "; ".join(fourier(_micro.micro_cases(cases, m, a)[0], a) for a in amps),
             f"at the intermediate amplitude Δσ = {head:g} p0: the mean R² of the two halves is at least the 5 % "
             "quantile of the R²s eq. 7 itself gives with the same numbers of sliding pairs; INCONCLUSIVE when that "

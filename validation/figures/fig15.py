@@ -142,7 +142,8 @@ def plot(cases, out_dir):
         centres = [0.5 * (BINS[k] + BINS[k + 1]) for k in range(len(BINS) - 1)]
         targets.append(Target(
             "fig15.vortices", "vortex-like displacement field per cycle", st,
-            f"non-affine Δu of the grains with ≥ 3 contacts, cycles {window[0]}–{window[-1]}: the swirl signature in {len(sig)} of {len(window)} "
+            f"non-affine Δu of the grains with ≥ 3 contacts, cycles {window[0]}–{window[-1]}: the swirl signature "
+            f"in {len(sig)} of {len(window)} "
             f"cycles, no spatial structure at all in {len(none)}. Cycle {last}: C(r < {NEAR} ℓ) = {r['near']:.2f} "
             f"(shuffled 97.5 %: {r['near_hi']:.2f}), min C = {r['far']:.2f} at r ≈ {centres[r['far_at']]:.1f} ℓ "
             f"(shuffled 2.5 %: {r['far_lo']:.2f}); C(r) = " + ", ".join(f"{v:.2f}" for v in r["c"])
