@@ -15,6 +15,8 @@ each into a folder `DIR/cases/<name>/` with its scene file. Kinds:
 Tags say which figure uses a case (`fig05`, `fig06`, `fig06_baseline`,
 `fig07`, `timestep`); a case used by several figures is run once. A case
 with `dt_factor` runs at Δt = dt_factor · √(m_min/k_n) (the time-step check).
+A load case with `micro` writes the micromechanics files (`[output] micro =
+true`, Figs. 9–11, 13–15) whether or not the runner is given `--micro`.
 """
 
 # Time step per law: Table 1's 2.5 µs for law A; law B's vertex–edge springs
@@ -26,7 +28,8 @@ PAPER_T0_TS = 4000  # Table 1: t0 = 0.1 s, t_s = √(0.1 kg / 1.6e8 N/m) = 25 µ
 
 
 def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig06_t0, fig07_t0s, fig07_amplitude,
-           fig07_seeds, cycles, rows_per_cycle, fit_from, fig05_models=None, baseline=True, dt_factors=()):
+           fig07_seeds, cycles, rows_per_cycle, fit_from, fig05_models=None, baseline=True, dt_factors=(),
+           micro=False):
     out = [{"kind": "pack", "seed": s, "cells": 20} for s in pack_seeds]
     used = set()
 
@@ -39,7 +42,7 @@ def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig0
         used.add((model, seed))
         out.append({"kind": "ratchet", "key": key, "model": model, "seed": seed, "cells": cells,
                     "amplitude": amplitude, "t0_ts": t0_ts, "cycles": cycles, "dt": DT[model],
-                    "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": set(tags)})
+                    "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": set(tags), "micro": micro})
 
     for m in fig05_models or models:
         for s in seeds:
@@ -71,12 +74,13 @@ def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig0
 
 def quick():
     """Minutes: 10 × 10 grains, t0/t_s = 400 (t0 = 10 ms), 10 cycles, one
-    seed, both laws with the Cundall–Strack spring."""
+    seed, both laws with the Cundall–Strack spring, micromechanics files on."""
     return _cases(base="validation_quick.toml", cells=10, pack_seeds=[1, 2, 3, 4, 5],
                   models=["lawA-cs", "lawB-cs"], seeds=[1],
                   fig05=0.424, fig06_amplitudes=[0.01, 0.0707, 0.424], fig06_t0=400,
                   fig07_t0s=[100, 200, 400], fig07_amplitude=0.424, fig07_seeds=[1],
-                  cycles=10, rows_per_cycle=80, fit_from=0.5)
+                  cycles=10, rows_per_cycle=80, fit_from=0.5,
+                  micro=True)  # Figs. 9–15 in CI: +2 % CPU for the cases, ≈ 11 CPU s for the figures
 
 
 def full():
