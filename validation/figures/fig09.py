@@ -6,7 +6,6 @@ from matplotlib.collections import LineCollection, PolyCollection
 import _micro
 from _common import FAIL, INFO, NOT_MEASURED, PASS, Target, fmt, label, models_of, plt, save
 
-ORDER = 60
 TITLE = "Fig. 9 — contact-force network and the f_t–f_n cloud"
 PAPER = [
     "“As shown in Fig. 9, the stress applied on the boundary of the assembly is transmitted through force chains "

@@ -6,7 +6,6 @@ import numpy as np
 import _micro
 from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, label, models_of, plt, save
 
-ORDER = 61
 TITLE = "Fig. 10 — distributions of f_n and of the mobilised angle"
 PAPER = [
     "“To demonstrate this periodicity, the distribution of normal forces and mobilized angles at different "

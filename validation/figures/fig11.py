@@ -6,7 +6,6 @@ import numpy as np
 import _micro
 from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, label, models_of, plt, save
 
-ORDER = 62
 TITLE = "Fig. 11 — orientation of the sliding contacts Ω^s(φ) and eq. 7"
 PAPER = [
     "“During the first cycle, sliding contacts whose normal force is oriented nearly parallel to the load direction "

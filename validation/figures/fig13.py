@@ -6,7 +6,6 @@ import numpy as np
 import _micro
 from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, fit_line, label, models_of, plt, save
 
-ORDER = 63
 TITLE = "Fig. 13 — force loops and plastic slip of sliding contacts"
 PAPER = [
     "“Fig. 13(a) and (c) shows the trajectories of the normal and tangential components of the force for two sliding "

@@ -6,7 +6,6 @@ import numpy as np
 import _micro
 from _common import FAIL, NOT_MEASURED, PASS, Target, fit_line, label, models_of, plt, save
 
-ORDER = 64
 TITLE = "Fig. 14 — one particle's position after each cycle"
 PAPER = [
     "“During the ratcheting regime, there is a constant accumulation of plastic deformation per cycle at each one of "

@@ -6,7 +6,6 @@ from matplotlib.collections import PolyCollection
 import _micro
 from _common import FAIL, INCONCLUSIVE, INFO, NOT_MEASURED, PASS, Target, label, models_of, plt, save
 
-ORDER = 65
 TITLE = "Fig. 15 — displacement field per cycle (vortices)"
 PAPER = [
     "“It is interesting to observe the spatial correlation of such particle displacements. The most interesting "
