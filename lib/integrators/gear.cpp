@@ -157,6 +157,21 @@ void GearPredictorCorrector::start(std::span<const double> a, std::span<const do
   for (std::size_t i = 0; i < a.size(); ++i) h.r[1][i] = dt3_6 * jerk[i];
 }
 
+void GearPredictorCorrector::restart(std::span<const double> a, std::span<const double> jerk,
+                                     std::span<const double> snap, std::span<const double> crackle,
+                                     GearHistory& h) const {
+  const std::size_t n = a.size();
+  if (jerk.size() != n || snap.size() != n || crackle.size() != n)
+    throw std::invalid_argument("GearPredictorCorrector: derivative sizes differ");
+  h.resize(n);
+  const std::array<std::span<const double>, 4> derivative{a, jerk, snap, crackle};
+  double scale = dt_;  // dt^k / k!, k = 2 .. 5
+  for (std::size_t k = 0; k < h.r.size(); ++k) {
+    scale *= dt_ / static_cast<double>(k + 2);
+    const bool stored = static_cast<int>(k) + 2 < values_;
+    for (std::size_t i = 0; i < n; ++i) h.r[k][i] = stored ? scale * derivative[k][i] : 0.0;
+  }
+}
 
 void GearHistory::save(CheckpointWriter& out) const {
   for (const auto& rk : r) out.put(rk);

@@ -75,6 +75,11 @@ class GearPredictorCorrector {
   //   jerk ≈ [a(x + εv + ε²a/2, v + εa) − a(x − εv + ε²a/2, v − εa)] / (2ε), ε = dt.
   void start(std::span<const double> a, GearHistory& h) const;
   void start(std::span<const double> a, std::span<const double> jerk, GearHistory& h) const;
+  // Restart from known derivatives of the motion (after a contact event,
+  // world/event_restart.cpp): r2..r5 = dt^k/k! · (a, a', a'', a'''); the
+  // 5-value scheme ignores `crackle` (a''').
+  void restart(std::span<const double> a, std::span<const double> jerk, std::span<const double> snap,
+               std::span<const double> crackle, GearHistory& h) const;
 
  private:
   int values_;

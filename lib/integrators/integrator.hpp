@@ -110,6 +110,18 @@ class Integrator {
       if constexpr (!kAdaptive<decltype(s.method)>) s.method.start(a, s.history[index(b)]);
     }, state_);
   }
+  // Restart from known derivatives a, a', a'', a''' (event restarts): the
+  // schemes that store higher derivatives take them all, the others a.
+  void restart(Block b, std::span<const double> a, std::span<const double> jerk, std::span<const double> snap,
+               std::span<const double> crackle) {
+    std::visit([&]<class S>(S& s) {
+      auto& h = s.history[index(b)];
+      if constexpr (requires { s.method.restart(a, jerk, snap, crackle, h); })
+        s.method.restart(a, jerk, snap, crackle, h);
+      else if constexpr (!kAdaptive<decltype(s.method)>)
+        s.method.start(a, h);
+    }, state_);
+  }
   void predict(Block b, std::span<double> x, std::span<double> v) {
     std::visit([&]<class S>(S& s) {
       if constexpr (!kAdaptive<decltype(s.method)>) s.method.predict(x, v, s.history[index(b)]);
