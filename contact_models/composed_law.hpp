@@ -147,6 +147,16 @@ class ComposedLaw {
     (void)xi, (void)dxi;
   }
 
+  // The contact structure at this configuration, for event detection
+  // (world/event_restart.cpp): visit(feature, branch) per contact point,
+  // without touching the contact table. The force is smooth while it stays
+  // the same; it changes where a point appears or disappears (law B: δ = 0)
+  // or changes branch.
+  template <class Other, class Visit>
+  void structure(const Body& i, const Other& j, Visit&& visit) const {
+    normal_.points(i, j, [&](const ContactPoint& g) { visit(g.feature, g.branch); });
+  }
+
   const Normal& normal() const { return normal_; }
   const Tangential& tangential() const { return tangential_; }
 

@@ -46,6 +46,10 @@ struct ContactPoint {
   double overlap = 0;          // overlap measure (area for law A, depth for law B)
   double fn = 0;               // elastic normal force magnitude, ≥ 0
   double energy = 0;           // elastic potential of the point (laws with a potential)
+  // Which smooth piece of its force law the point is on (law B: the foot of
+  // the perpendicular inside the edge, or beyond either end); a change is a
+  // contact event for World's event restarts.
+  std::uint8_t branch = 0;
 };
 
 // Energy flows of one force evaluation, summed over contacts (J per step).

@@ -151,6 +151,10 @@ class SpheropolygonNormal {
 
   double k_n() const { return s_.k_n; }
 
+  // ContactPoint::branch of a vertex–edge pair: the distance to the segment
+  // is smooth within each piece, its Hessian jumps between them.
+  static constexpr std::uint8_t kInside = 0, kBeyondStart = 1, kBeyondEnd = 2;
+
  private:
   // Vertices of `a` against the edges of `b`; vertex_of_j tells whether `a`
   // is body j of the pair (then the normal is flipped to keep i → j).
@@ -218,8 +222,10 @@ class SpheropolygonNormal {
     const Vec2 w = v - p;
     const Vec2 n = outward(f);
     const double u = f.tangent.dot(w);
-    if (!(u > 0 && u < f.length))  // beyond an end: the end is the closest point
+    if (!(u > 0 && u < f.length)) {  // beyond an end: the end is the closest point
+      g.branch = u > 0 ? kBeyondEnd : kBeyondStart;
       return vertex_point(v, r_v, u > 0 ? q : p, r_e, reach, Vec2(f.length * n), vertex_of_i, g);
+    }
     // The foot of the perpendicular: d = |s|, direction V → X = −sign(s) n
     // (−n, the edge's outward normal reversed, also for s = 0).
     const double s = n.dot(w);
