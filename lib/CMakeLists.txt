@@ -13,6 +13,7 @@ add_library(sprat_core STATIC
   integrators/gear.cpp
   integrators/verlet.cpp
   integrators/cvode.cpp
+  integrators/extrapolation.cpp
   io/scene.cpp
   io/csv.cpp
   io/checkpoint.cpp
@@ -26,6 +27,7 @@ add_library(sprat_lib STATIC
   packing/sample.cpp
   world/world.cpp
   world/adaptive_step.cpp
+  world/event_restart.cpp
   world/world_checkpoint.cpp
   loading/protocol.cpp
   loading/collision.cpp

@@ -248,6 +248,8 @@ void read_integrator(TableReader& r, IntegratorSettings& s) {
   r.number("dt_factor", s.dt_factor, gt(0));
   r.number("rtol", s.rtol, gt(0));
   r.number("atol", s.atol, gt(0));
+  r.boolean("event_restart", s.event_restart);
+  s.event_restart_line = r.key_line("event_restart");
 }
 
 void read_material(TableReader& r, MaterialSettings& m) { r.number("density", m.density, gt(0)); }
@@ -480,6 +482,12 @@ Scene parse_scene(const std::string& text, const std::string& source_name) {
 
   table("contact", [&](TableReader& r) { read_contact(r, s.contact); });
   table("integrator", [&](TableReader& r) { read_integrator(r, s.integrator); });
+  // Event restarts locate law B's vertex–edge events and rebuild a Gear history.
+  if (s.integrator.event_restart && (s.integrator.scheme.rfind("gear", 0) != 0 || s.contact.law != "spheropolygon"))
+    ctx.fail(s.integrator.event_restart_line,
+             fmt::format("integrator.event_restart: needs scheme \"gear4\" or \"gear5\" and contact.law = "
+                         "\"spheropolygon\", got scheme \"{}\" and law \"{}\"",
+                         s.integrator.scheme, s.contact.law));
   table("material", [&](TableReader& r) { read_material(r, s.material); });
   table("sample", [&](TableReader& r) { read_sample(r, s.sample.emplace()); });
   if (const toml::node* n = root.get("particle")) {
@@ -571,6 +579,7 @@ std::string write_scene(const Scene& s, const std::string& extra_comment) {
     o += "# dt_factor: unset, the fixed dt is used\n";
   o += fmt::format("rtol = {}\n", fmt_double(in.rtol));
   o += fmt::format("atol = {}\n", fmt_double(in.atol));
+  if (in.event_restart) o += "event_restart = true\n";  // written only when on: default scenes read as before
 
   o += "\n[material]\n";
   o += fmt::format("density = {}\n", fmt_double(s.material.density));

@@ -37,6 +37,10 @@ struct IntegratorSettings {
   std::optional<double> dt_factor;  // Δt = dt_factor · √(m_min / k_n) when set
   double rtol = 1e-8;            // CVODE: relative tolerance
   double atol = 1e-12;           // CVODE: absolute tolerance, every component in SI units (m, rad, m/s, rad/s)
+  // Gear schemes, law B: step across contact events with an accurate one-step
+  // method and restart the history after them (world/event_restart.cpp).
+  bool event_restart = false;
+  int event_restart_line = 0;  // source line of the key (else of the table), for messages
 };
 
 struct MaterialSettings {

@@ -27,9 +27,8 @@
 namespace sprat {
 
 namespace {
-// Ledger integrals: normal work, damping, wall damping, wall work (sliding
-// is booked by the Coulomb rule at the intervals' ends).
-constexpr std::size_t kLedgerSize = 4;
+// Ledger integrals (World::kLedgerSize): normal work, damping, wall damping,
+// wall work (sliding is booked by the Coulomb rule at the intervals' ends).
 constexpr double kUncontrolled = 1e300;  // scale that takes a component out of the error test
 }  // namespace
 

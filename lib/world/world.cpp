@@ -110,6 +110,14 @@ World World::from_scene(const Scene& scene) {
                                [](const PairContact& a, const PairContact& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
     if (it != pairs.end() && it->i == key.i && it->j == key.j) restore(it->state, c);
   }
+  if (scene.integrator.event_restart) {
+    try {
+      world.enable_event_restart();
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(scene.source + ":" + std::to_string(scene.integrator.event_restart_line) +
+                       ": integrator.event_restart: " + e.what());
+    }
+  }
   world.initialise();
   return world;
 }
@@ -123,12 +131,17 @@ void World::initialise() {
   if (walls_) integrator_.start(Block::walls, walls_->accelerations());
   adaptive_.valid = false;
   initialised_ = true;
+  // Event restarts start the history from sampled derivatives instead (exact
+  // to high order even where the initial jerk is not zero).
+  if (events_.enabled) events_.bridging = !restart_history();
 }
 
 void World::step() {
   if (!initialised_) initialise();
   if (CvodeIntegrator* solver = integrator_.adaptive()) {
     advance_adaptive(*solver);
+  } else if (events_.enabled) {
+    step_with_events();  // world/event_restart.cpp
   } else {
     predict();
     update_neighbours();

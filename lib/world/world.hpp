@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "contact_models/registry.hpp"
+#include "integrators/extrapolation.hpp"
 #include "integrators/integrator.hpp"
 #include "io/scene.hpp"
 #include "neighbours/verlet_list.hpp"
@@ -37,6 +38,13 @@ struct EnergyAccumulators {
   EnergyFlows last;         // the potentials at the last force evaluation
 };
 
+// What the event restarts did since the start (world/event_restart.cpp).
+struct EventCounts {
+  std::uint64_t bridged_steps = 0;  // steps taken by the one-step method instead of Gear
+  std::uint64_t events = 0;         // contact events located inside them
+  std::uint64_t restarts = 0;       // Gear histories rebuilt from sampled derivatives
+};
+
 struct PhaseTimes {  // wall-clock seconds spent in each phase since the start
   double predict = 0, neighbours = 0, forces = 0, correct = 0;
   double total() const { return predict + neighbours + forces + correct; }
@@ -56,6 +64,16 @@ class World {
   // from those accelerations. step() calls it first if nobody did.
   void initialise();
   void step();
+
+  // Event restarts ([integrator] event_restart; world/event_restart.cpp):
+  // Gear steps that contain a contact event are replaced by an accurate
+  // one-step integration broken at the event, and the Gear history is
+  // rebuilt after it, so the scheme keeps its order through impacts. Needs
+  // a Gear scheme and law B (std::invalid_argument otherwise); call before
+  // initialise(). Off by default: the plain step is unchanged.
+  void enable_event_restart();
+  bool event_restart() const { return events_.enabled; }
+  const EventCounts& event_counts() const { return events_.counts; }
 
   // Checkpoints (world/world_checkpoint.cpp). prepare_checkpoint() brings the
   // world, between two steps, to the state a restart reproduces exactly —
@@ -112,6 +130,17 @@ class World {
   bool state_changed_outside() const;
   bool springs_in_state() const;
   void compute_forces(double history_dt);
+  // Event restarts (world/event_restart.cpp).
+  struct StructureKey {  // one contact point: pair (j = ~w for wall w), feature, branch
+    std::uint32_t i, j, feature, branch;
+    friend bool operator==(const StructureKey&, const StructureKey&) = default;
+  };
+  void contact_structure(std::vector<StructureKey>& out) const;
+  void structure_at(std::span<const double> y, std::vector<StructureKey>& out);
+  void step_with_events();
+  void bridge_step();
+  void integrate_across_events(std::vector<double>& y, double span);
+  bool restart_history();
   void correct();
   template <class Law>
   void pair_forces(const Law& law, double dt, EnergyFlows& flows);
@@ -169,6 +198,24 @@ class World {
     Vec2 gravity = Vec2::Zero();
     std::array<bool, 4> wall_fixed{};
   } adaptive_;
+  // Ledger integrals at the end of the adaptive state vector: normal work,
+  // damping, wall damping, wall work.
+  static constexpr std::size_t kLedgerSize = 4;
+
+  // Event restarts (unused unless enabled). `reference`: the contact
+  // structure the Gear history belongs to (at the last predicted state, or
+  // where it was rebuilt); `bridging`: the history is stale (an event was
+  // too close to rebuild it), so the next step is bridged too.
+  struct EventState {
+    bool enabled = false, bridging = false;
+    std::vector<StructureKey> reference, now, probe;
+    ExtrapolatedMidpoint stepper;
+    std::vector<double> y, trial, best, scale, ydot;
+    std::array<std::vector<double>, 6> acceleration;  // at the restart samples t + kτ
+    std::array<std::vector<double>, 3> derivative;    // a', a'', a''' at the restart
+    std::vector<double> saved;                          // kinematics before a Gear step
+    EventCounts counts;
+  } events_;
 };
 
 // Δt from the scene: dt_factor · √(m_min/k_n) when dt_factor is set, else dt.

@@ -13,6 +13,10 @@ void World::prepare_checkpoint() {
   if (!initialised_) initialise();
   rebuild_neighbours();
   adaptive_.valid = false;
+  if (events_.enabled) {  // the event reference from the state itself, as a resumed run has it
+    particles_.update_world_vertices();
+    contact_structure(events_.reference);
+  }
 }
 
 void World::save(CheckpointWriter& out) const {
@@ -25,6 +29,10 @@ void World::save(CheckpointWriter& out) const {
   integrator_.save(out);
   out.put(translation_acceleration_), out.put(rotation_acceleration_);
   contacts_.save(out);
+  if (events_.enabled) {
+    out.section("EVNT");
+    out.put(events_.bridging);
+  }
 }
 
 void World::restore(CheckpointReader& in) {
@@ -38,8 +46,16 @@ void World::restore(CheckpointReader& in) {
   in.get_exact(std::span(translation_acceleration_), "translational accelerations");
   in.get_exact(std::span(rotation_acceleration_), "angular accelerations");
   contacts_.restore(in, particles_.size());
+  if (events_.enabled) {
+    in.section("EVNT");
+    in.get(events_.bridging);
+  }
   rebuild_neighbours();
   adaptive_.valid = false;
+  if (events_.enabled) {
+    particles_.update_world_vertices();
+    contact_structure(events_.reference);
+  }
 }
 
 }  // namespace sprat
