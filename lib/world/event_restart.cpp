@@ -36,7 +36,9 @@
 // 6 more per restart. Meant for collisions and few-body scenes; a packing
 // where some contact changes every step would be bridged every step.
 #include <algorithm>
-#include <cmath>
+#include <array>
+#include <stdexcept>
+#include <type_traits>
 
 #include "world/world.hpp"
 
@@ -81,12 +83,12 @@ void World::contact_structure(std::vector<StructureKey>& out) const {
     }
   }, law_);
   if (!walls_) return;
+  const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
   std::visit([&](const auto& law) {
     for (std::size_t i = 0; i < P.size(); ++i)
       for (int w = 0; w < kWallCount; ++w) {
-        const WallBody wall = wall_body(w);
-        if (wall.inward.dot(P.position[i]) - P.bounding_radius(i) >= wall.offset) continue;
-        law.structure(body(i), wall, [&](std::uint32_t feature, std::uint8_t branch) {
+        if (wall[w].inward.dot(P.position[i]) - P.bounding_radius(i) >= wall[w].offset) continue;  // wall_forces' cull
+        law.structure(body(i), wall[w], [&](std::uint32_t feature, std::uint8_t branch) {
           out.push_back({static_cast<std::uint32_t>(i), ~static_cast<std::uint32_t>(w), feature, branch});
         });
       }

@@ -69,8 +69,9 @@ class World {
   // Gear steps that contain a contact event are replaced by an accurate
   // one-step integration broken at the event, and the Gear history is
   // rebuilt after it, so the scheme keeps its order through impacts. Needs
-  // a Gear scheme and law B (std::invalid_argument otherwise); call before
-  // initialise(). Off by default: the plain step is unchanged.
+  // a Gear scheme and law B (std::invalid_argument otherwise); takes effect
+  // at the next initialise() (from_scene's, or the next step's). Off by
+  // default: the plain step is unchanged.
   void enable_event_restart();
   bool event_restart() const { return events_.enabled; }
   const EventCounts& event_counts() const { return events_.counts; }
