@@ -19,6 +19,35 @@ inline std::vector<Vec2> regular_polygon(int n, double r, Vec2 centre = Vec2::Ze
   return v;
 }
 
+// A convex polygon in the world frame: vertices of `body` (body frame, CCW)
+// turned by `angle` about the origin and moved to `centre`.
+inline std::vector<Vec2> place(const std::vector<Vec2>& body, Vec2 centre, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  std::vector<Vec2> v;
+  for (const Vec2& p : body) v.emplace_back(centre.x() + c * p.x() - s * p.y(), centre.y() + s * p.x() + c * p.y());
+  return v;
+}
+
+// A rigid body in free flight, started `shift` seconds before the moment it
+// has `centre` and `angle` (free flight is exact, so the physical collision
+// is the same; only its phase within the time grid moves).
+struct Flight {
+  std::vector<Vec2> body;
+  Vec2 centre = Vec2::Zero();
+  double angle = 0;
+  Vec2 velocity = Vec2::Zero();
+  double spin = 0;
+  double radius = 0;  // sweep radius (law B)
+  ParticleSpec spec(double shift = 0) const {
+    ParticleSpec p;
+    p.vertices = place(body, centre - shift * velocity, angle - shift * spin);
+    p.radius = radius;
+    p.velocity = velocity;
+    p.angular_velocity = spin;
+    return p;
+  }
+};
+
 // Free bodies: no walls, no gravity, frictionless and undamped.
 inline Scene bare_scene(const std::string& law, const std::string& scheme, double dt, double k_n = 1.6e8) {
   Scene s;

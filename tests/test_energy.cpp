@@ -2,10 +2,12 @@
 // quantity to a stated tolerance and prints the measured table it rests on.
 //
 //  1. Law B (spheropolygon potential), frictionless and undamped: the energy
-//     error of an oblique, spinning hexagon impact vanishes as Δt → 0 — at
-//     second order, not at the integrator's order (see LawBCollision), while a
-//     contact whose set of vertex–edge pairs never changes converges at the
-//     integrator's order (LawBSmoothContact).
+//     error of an oblique, spinning hexagon impact vanishes as Δt → 0 — with
+//     the plain Gear step at second order, not at the integrator's order (see
+//     LawBCollision); with [integrator] event_restart at the integrator's
+//     order (tests/test_energy_events.cpp). A contact whose set of vertex–edge
+//     pairs never changes converges at the integrator's order either way
+//     (LawBSmoothContact).
 //  2. Law B disks, head on, linear spring–dashpot: duration and restitution
 //     equal the analytic values to 1e-3.
 //  3. Law A (overlap area): vertex-into-edge and face-to-face impacts conserve
@@ -35,35 +37,9 @@ namespace {
 constexpr double kN = 1.6e8;  // k_n (N/m), the scene default
 constexpr double kPi = std::numbers::pi;
 
-// A convex polygon in the world frame: vertices of `body` (body frame, CCW)
-// turned by `angle` about the origin and moved to `centre`.
-std::vector<Vec2> place(const std::vector<Vec2>& body, Vec2 centre, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  std::vector<Vec2> v;
-  for (const Vec2& p : body) v.emplace_back(centre.x() + c * p.x() - s * p.y(), centre.y() + s * p.x() + c * p.y());
-  return v;
-}
+using test::Flight;
+using test::place;
 std::vector<Vec2> rectangle(double w, double h) { return {{-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}}; }
-
-// A rigid body in free flight, started `shift` seconds before the moment it
-// has `centre` and `angle` (free flight is exact, so the physical collision
-// is the same; only its phase within the time grid moves).
-struct Flight {
-  std::vector<Vec2> body;
-  Vec2 centre = Vec2::Zero();
-  double angle = 0;
-  Vec2 velocity = Vec2::Zero();
-  double spin = 0;
-  double radius = 0;  // sweep radius (law B)
-  ParticleSpec spec(double shift = 0) const {
-    ParticleSpec p;
-    p.vertices = place(body, centre - shift * velocity, angle - shift * spin);
-    p.radius = radius;
-    p.velocity = velocity;
-    p.angular_velocity = spin;
-    return p;
-  }
-};
 
 Scene bare_scene(const std::string& law, const std::string& scheme, double dt) {
   return test::bare_scene(law, scheme, dt, kN);
@@ -100,23 +76,28 @@ int nominal_order(const std::string& scheme) { return scheme == "gear4" ? 4 : 5;
 // 1. Law B: convergence of the energy error with Δt.
 //
 // Two hexagons (circumradius 5 mm, sweep radius r = 0.5 mm = 0.05 × size),
-// oblique impact with spin, frictionless and undamped. The criterion
-// — the error falls by ≥ 2^p/1.5 from Δt to Δt/2 (p = 5 gear5, 4 gear4) —
-// does NOT hold, for either scheme, and cannot: each vertex–edge pair's
-// force k_n δ starts and ends with δ = 0 at a non-zero rate, so the
-// acceleration has a corner there (x''' jumps by ~k_n v_n / m_eff). Gear's
-// Nordsieck history is a polynomial fit of the past steps and cannot follow
-// the corner: the step that contains it makes a velocity error
-// ~ C(φ) (k_n/m_eff) v_n Δt², φ the position of the event within the step
-// (a phase scan of a disk–disk impact shows C(φ) sweeping through zero,
-// sawtooth-like). So the relative energy change is O((ω0 Δt)²), ω0² =
-// k_n/m_eff, with a coefficient that jumps as the event phases move when Δt
-// is halved — per-halving ratios measured from −7 to 12. What is true and
-// asserted: averaged over the grid phase (the same impact started at M
-// shifts of the time grid), the error falls at order 2 (fitted order ≥ 1.8,
-// measured ≈ 2.0 for both schemes over five halvings), and every single run
-// stays below 0.5 (ω0 Δt)² (measured ≤ 0.25). LawBSmoothContact shows the
-// nominal order where the contact set does not change.
+// oblique impact with spin, frictionless and undamped, with the plain Gear
+// step (event_restart off, the default). The criterion — the error
+// falls by ≥ 2^p/1.5 from Δt to Δt/2 (p = 5 gear5, 4 gear4) — does NOT
+// hold here, for either scheme: each vertex–edge pair's force k_n δ starts
+// and ends with δ = 0 at a non-zero rate, so the acceleration has a corner
+// there (x''' jumps by ~k_n v_n / m_eff). Gear's Nordsieck history is a
+// polynomial fit of the past steps and cannot follow the corner: the step
+// that contains it makes a velocity error ~ C(φ) (k_n/m_eff) v_n Δt², φ the
+// position of the event within the step (a phase scan of a disk–disk impact
+// shows C(φ) sweeping through zero, sawtooth-like). So the relative energy
+// change is O((ω0 Δt)²), ω0² = k_n/m_eff, with a coefficient that jumps as
+// the event phases move when Δt is halved — per-halving ratios measured from
+// −7 to 12. What is true and asserted: averaged over the grid phase (the
+// same impact started at M shifts of the time grid), the error falls at
+// order 2 (fitted order ≥ 1.8, measured ≈ 2.0 for both schemes over five
+// halvings), and every single run stays below 0.5 (ω0 Δt)² (measured ≤
+// 0.25). With event_restart = true the criterion holds for this very impact
+// (tests/test_energy_events.cpp: the steps containing an event are bridged
+// by an accurate one-step method broken at the event, and the history is
+// rebuilt after it; ratios 26–35 for gear5, 17–20 for gear4, every grid
+// phase). LawBSmoothContact shows the nominal order where the contact set
+// does not change.
 // ---------------------------------------------------------------------------
 
 class LawBCollision : public ::testing::TestWithParam<std::string> {};

@@ -243,6 +243,20 @@ TEST(SceneErrors, BadEnum) {
   expect_error("[loading]\nmode = 1\n", 2, {"loading.mode: expected a string"});
 }
 
+TEST(SceneErrors, EventRestart) {
+  expect_error("[integrator]\nevent_restart = 1\n", 2, {"integrator.event_restart: expected a boolean, got integer"});
+  expect_error("[contact]\nlaw = \"spheropolygon\"\n[integrator]\nscheme = \"verlet\"\nevent_restart = true\n", 5,
+               {"integrator.event_restart: needs scheme \"gear4\" or \"gear5\"", "got scheme \"verlet\""});
+  expect_error("[integrator]\nevent_restart = true\n", 2, {"contact.law = \"spheropolygon\"", "law \"overlap_area\""});
+  const Scene s = parse_scene("[contact]\nlaw = \"spheropolygon\"\n[integrator]\nscheme = \"gear4\"\nevent_restart = true\n",
+                              "scene.toml");
+  EXPECT_TRUE(s.integrator.event_restart);
+  EXPECT_EQ(s.integrator.event_restart_line, 5);
+  EXPECT_NE(write_scene(s).find("\nevent_restart = true\n"), std::string::npos);
+  EXPECT_TRUE(parse_scene(write_scene(s), "w.toml").integrator.event_restart);
+  EXPECT_EQ(write_scene(parse_scene("", "e.toml")).find("event_restart"), std::string::npos);  // off: not written
+}
+
 TEST(SceneErrors, SyntaxError) {
   const std::string msg = error_of("[contact]\nk_n = 1.0\nmu = \n");
   EXPECT_EQ(msg.rfind("scene.toml:3:", 0), 0u) << msg;
@@ -314,6 +328,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.integrator.dt, b.integrator.dt);
   EXPECT_EQ(a.integrator.dt_factor, b.integrator.dt_factor);
   EXPECT_EQ(a.integrator.rtol, b.integrator.rtol);
+  EXPECT_EQ(a.integrator.event_restart, b.integrator.event_restart);
   EXPECT_EQ(a.integrator.atol, b.integrator.atol);
   EXPECT_EQ(a.material.density, b.material.density);
   ASSERT_EQ(a.sample.has_value(), b.sample.has_value());
