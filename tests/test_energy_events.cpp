@@ -5,6 +5,8 @@
 //     (law B, frictionless, undamped): with event_restart the relative
 //     energy change falls by ≥ 2^p/1.5 per halving of Δt (p = 4 gear4,
 //     5 gear5) — the criterion — at four phases of the time grid.
+//     The same for a disk sliding over a hexagon's corner, whose closest
+//     point passes the end of an edge.
 //  2. Off (the default), the step is the plain Gear step: the same bits as
 //     before the feature existed.
 //  3. The shipped `sprat collide` scene switches it on through the key; a
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -27,6 +30,7 @@ using namespace sprat;
 namespace {
 
 constexpr double kN = 1.6e8;  // k_n (N/m), the scene default
+constexpr double kPi = std::numbers::pi;
 
 // LawBCollision's bodies: circumradius 5 mm, sweep radius 0.5 mm.
 std::vector<test::Flight> hexagons() {
@@ -87,6 +91,53 @@ TEST_P(EventRestartCollision, EnergyErrorFallsAtTheSchemesOrder) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Gear, EventRestartCollision, ::testing::Values("gear4", "gear5"));
+
+// A disk (r = 2 mm, one vertex) sliding at 40 m/s along an edge of a
+// hexagon at rest (circumradius 5 mm, r = 0.5 mm) and over its corner: the
+// events include a closest point passing the edge's end (its branch
+// changes, and with it the Hessian of the distance) besides pairs entering
+// and leaving reach — 4 events. Δt from 4e-7 to 1e-7 s (ω0 Δt ≈ 0.05 to
+// 0.012). Measured ratios over the grid phases 0, 0.25, 0.5, 0.75 (from
+// 8e-7 the first halving gives 23.8–28.5 for gear5, 16.3–18.1 for gear4):
+//   gear5: +1.94e-9, +6.45e-11, +2.05e-12 at phase 0; ratios 29.5–30.2, 30.4–31.5
+//   gear4: −3.95e-8, −2.40e-9, −1.49e-10 at phase 0;  ratios 16.5–16.8, 16.2–16.5
+// (the plain gear5 step, phase 0.3, Δt 1.6e-6 → 2e-7: ΔE/E −8.3e-5,
+// +8.3e-6, −8.3e-7, +6.3e-7; ratios −10.1, −10.0, −1.3).
+class EventRestartCorner : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EventRestartCorner, EnergyErrorFallsAtTheSchemesOrder) {
+  const std::string scheme = GetParam();
+  const double criterion = std::pow(2.0, nominal_order(scheme)) / 1.5;
+  const Vec2 corner(0, 0.005), along(std::sqrt(3.0) / 2, 0.5), out(-0.5, std::sqrt(3.0) / 2);  // the upper-left edge
+  const test::Flight hexagon{test::regular_polygon(6, 0.005, Vec2::Zero(), kPi / 2), {0, 0}, 0, {0, 0}, 0, 0.0005};
+  // 2.6 mm down the edge, 50 µm out of reach, closing at 1 m/s.
+  const test::Flight disk{{Vec2::Zero()}, Vec2(corner - 0.0026 * along + 0.00255 * out), 0, Vec2(40 * along - out), 0,
+                          0.002};
+  for (const double phase : {0.0, 0.25, 0.5, 0.75}) {
+    std::printf("law B disk over a hexagon's corner, %s, event_restart, grid phase %.2f: dt, ΔE/E, ratio (criterion "
+                "≥ %.1f), events\n",
+                scheme.c_str(), phase, criterion);
+    double previous = 0;
+    for (double dt = 4e-7; dt > 0.7e-7; dt /= 2) {
+      Scene s = test::bare_scene("spheropolygon", scheme, dt, kN);
+      s.integrator.event_restart = true;
+      s.particles = {hexagon.spec(phase * dt), disk.spec(phase * dt)};
+      World w = World::from_scene(s);
+      const CollisionReport c = run_collision(w, 0.05);
+      ASSERT_TRUE(c.touched && c.separated) << "dt " << dt;
+      const double e = c.relative_energy_change;
+      std::printf("  %.4e  %+.3e  %6.2f  %llu\n", dt, e, previous == 0 ? 0.0 : previous / e,
+                  static_cast<unsigned long long>(w.event_counts().events));
+      EXPECT_GE(w.event_counts().events, 4u) << "the corner's events were not all located";
+      if (previous != 0) {
+        EXPECT_GE(previous / e, criterion) << "dt " << dt << ", phase " << phase;
+      }
+      previous = e;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Gear, EventRestartCorner, ::testing::Values("gear4", "gear5"));
 
 
 // Off, World::step is the plain Gear step: the hexagon impact (gear5, Δt =
@@ -158,4 +209,5 @@ TEST(EventRestartCheckpoint, ResumedRunStepsOnBitForBit) {
   }
   std::filesystem::remove(path);
 }
+
 
