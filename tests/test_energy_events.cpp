@@ -73,7 +73,8 @@ TEST_P(EventRestartCollision, EnergyErrorFallsAtTheSchemesOrder) {
                 "events, restarts\n",
                 scheme.c_str(), phase, criterion);
     double previous = 0;
-    for (double dt = 1.6e-6; dt > 1.5e-7; dt /= 2) {
+    for (int halvings = 0; halvings <= 3; ++halvings) {  // Δt = 1.6e-6 .. 2e-7 s
+      const double dt = 1.6e-6 / (1 << halvings);
       World w = hexagon_world(scheme, dt, true, phase * dt);
       const CollisionReport c = run_collision(w, 0.05);
       ASSERT_TRUE(c.touched && c.separated) << "dt " << dt;
@@ -118,7 +119,8 @@ TEST_P(EventRestartCorner, EnergyErrorFallsAtTheSchemesOrder) {
                 "≥ %.1f), events\n",
                 scheme.c_str(), phase, criterion);
     double previous = 0;
-    for (double dt = 4e-7; dt > 0.7e-7; dt /= 2) {
+    for (int halvings = 0; halvings <= 2; ++halvings) {  // Δt = 4e-7 .. 1e-7 s
+      const double dt = 4e-7 / (1 << halvings);
       Scene s = test::bare_scene("spheropolygon", scheme, dt, kN);
       s.integrator.event_restart = true;
       s.particles = {hexagon.spec(phase * dt), disk.spec(phase * dt)};
@@ -209,5 +211,3 @@ TEST(EventRestartCheckpoint, ResumedRunStepsOnBitForBit) {
   }
   std::filesystem::remove(path);
 }
-
-
