@@ -57,7 +57,7 @@ int nominal_order(const std::string& scheme) { return scheme == "gear4" ? 4 : 5;
 // of a few 1e-13 over the contact, which gear5's error (−1.5e-11 at 2e-7)
 // meets at 1e-7. Measured at grid phases 0, 0.25, 0.5, 0.75 (ΔE/E at
 // phase 0, then the per-halving ratios' range over the phases):
-//   gear5: −4.09e-7, −1.53e-8, −5.08e-10, −1.53e-11; ratios 26.5–27.8, 30.0–30.6, 33.1–35.1
+//   gear5: −4.09e-7, −1.53e-8, −5.08e-10, −1.49e-11; ratios 26.5–27.8, 30.0–30.6, 33.1–34.5
 //   gear4: +7.44e-6, +3.82e-7, +2.08e-8, +1.20e-9;   ratios 18.7–19.7, 18.2–18.4, 17.3–17.4
 // (without event_restart, test_energy's LawBCollision: ratios from −7 to 12;
 // ΔE/E = +1.2e-4 at Δt = 4e-7 instead of −5.1e-10).
@@ -100,7 +100,7 @@ INSTANTIATE_TEST_SUITE_P(Gear, EventRestartCollision, ::testing::Values("gear4",
 // and leaving reach — 4 events. Δt from 4e-7 to 1e-7 s (ω0 Δt ≈ 0.05 to
 // 0.012). Measured ratios over the grid phases 0, 0.25, 0.5, 0.75 (from
 // 8e-7 the first halving gives 23.8–28.5 for gear5, 16.3–18.1 for gear4):
-//   gear5: +1.94e-9, +6.45e-11, +2.05e-12 at phase 0; ratios 29.5–30.2, 30.4–31.5
+//   gear5: +1.94e-9, +6.45e-11, +2.05e-12 at phase 0; ratios 29.5–30.3, 30.6–31.5
 //   gear4: −3.95e-8, −2.40e-9, −1.49e-10 at phase 0;  ratios 16.5–16.8, 16.2–16.5
 // (the plain gear5 step, phase 0.3, Δt 1.6e-6 → 2e-7: ΔE/E −8.3e-5,
 // +8.3e-6, −8.3e-7, +6.3e-7; ratios −10.1, −10.0, −1.3).

@@ -31,6 +31,12 @@
 // in the step — the very thing to remove. The errors left are O(Δt^p) with
 // a coefficient that is a smooth function of the event time, so the energy
 // error falls at the scheme's order (tests/test_energy_events.cpp).
+// Limits: an event that comes and goes within one step (a graze shorter
+// than Δt) is not seen. Frictionless, undamped contacts are what the order
+// claim covers: with friction the Coulomb cap acts at step ends (first
+// order); with damping (the force jumps at δ = 0) the restitution of a
+// disk–disk impact is still off by 1e-6–1e-3, erratically in Δt, against
+// 1e-10 with CVODE — measured, cause not found.
 // Cost: every step pays one extra narrow phase (the structure); a bridged
 // step ~43 force evaluations per GBS step, ~45 GBS steps per event located,
 // 6 more per restart. Meant for collisions and few-body scenes; a packing
@@ -49,6 +55,7 @@ namespace {
 constexpr double kSampleSpacing = 1.0 / 8.0;  // τ / Δt of the restart samples
 constexpr double kBisectionFloor = 1e-14;     // event located to this fraction of the step
 constexpr int kMaxEventsPerStep = 64;         // beyond: accept the rest of the step unbroken
+constexpr int kMaxGapDoublings = 40;          // stepping past an event: 1e-14 Δt · 2^40 ≈ 0.01 Δt at most
 
 // One-sided differentiation weights for samples at k = 0..5 (spacing 1):
 // f^(j)(0) ≈ Σ_k w[j−1][k] f(k), exact for polynomials of degree 5.
@@ -182,8 +189,10 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
       y.swap(e.trial);
       return;
     }
-    // Bisection: `lo` keeps the start's structure, `hi` (state e.best) does not.
+    // Bisection: `lo` (state e.low) keeps the start's structure, `hi`
+    // (state e.best) does not.
     double lo = 0, hi = rest;
+    e.low = y;
     e.best = e.trial;
     while (hi - lo > kBisectionFloor * span) {
       const double mid = 0.5 * (lo + hi);
@@ -192,15 +201,34 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
       structure_at(e.trial, e.probe);
       if (e.probe == start) {
         lo = mid;
+        e.low.swap(e.trial);
       } else {
         hi = mid;
         e.best.swap(e.trial);
       }
     }
-    // Go on from just past the event: its kink is within (hi − lo) of the
-    // new start, where it costs O((hi − lo)²).
-    y.swap(e.best);
-    done += hi;
+    // Go on from just past the event. Not from e.best: that integration
+    // ended with a force evaluation past the event, which Gragg's final
+    // smoothing weights by part of a substep — an O(Δt) velocity error
+    // where the force jumps (damping at δ = 0). From e.low, whose
+    // integration saw the start's structure only, Euler steps over a gap
+    // doubled from hi − lo until the positions (resolved to an ulp) are
+    // past the event: the jump then costs O(gap) ≈ ulp / speed.
+    e.ydot.resize(y.size());
+    right_hand_side(e.low, e.ydot);
+    double gap = hi - lo;
+    bool crossed = false;
+    for (int k = 0; k < kMaxGapDoublings && !crossed; ++k, gap *= 2) {
+      for (std::size_t i = 0; i < y.size(); ++i) y[i] = e.low[i] + gap * e.ydot[i];
+      structure_at(y, e.probe);
+      crossed = e.probe != start;
+    }
+    if (crossed) {
+      done += lo + 0.5 * gap;  // the loop doubled gap once more after the crossing
+    } else {
+      y.swap(e.best);  // not crossed within the doublings: e.best is past it
+      done += hi;
+    }
     structure_at(y, start);
     ++e.counts.events;
   }

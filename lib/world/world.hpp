@@ -211,7 +211,7 @@ class World {
     bool enabled = false, bridging = false;
     std::vector<StructureKey> reference, now, probe;
     ExtrapolatedMidpoint stepper;
-    std::vector<double> y, trial, best, scale, ydot;
+    std::vector<double> y, trial, low, best, scale, ydot;
     std::array<std::vector<double>, 6> acceleration;  // at the restart samples t + kτ
     std::array<std::vector<double>, 3> derivative;    // a', a'', a''' at the restart
     std::vector<double> saved;                          // kinematics before a Gear step
