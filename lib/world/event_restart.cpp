@@ -36,7 +36,7 @@
 // claim covers: with friction the Coulomb cap acts at step ends (first
 // order); with damping (the force jumps at δ = 0) the restitution of a
 // disk–disk impact is still off by 1e-6–1e-3, erratically in Δt, against
-// 1e-10 with CVODE — measured, cause not found.
+// 1e-10 with CVODE (see integrate_across_events for the cause).
 // Cost: every step pays one extra narrow phase (the structure); a bridged
 // step ~43 force evaluations per GBS step, ~45 GBS steps per event located,
 // 6 more per restart. Meant for collisions and few-body scenes; a packing
@@ -209,11 +209,15 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
     }
     // Go on from just past the event. Not from e.best: that integration
     // ended with a force evaluation past the event, which Gragg's final
-    // smoothing weights by part of a substep — an O(Δt) velocity error
-    // where the force jumps (damping at δ = 0). From e.low, whose
-    // integration saw the start's structure only, Euler steps over a gap
-    // doubled from hi − lo until the positions (resolved to an ulp) are
-    // past the event: the jump then costs O(gap) ≈ ulp / speed.
+    // smoothing weights by part of a substep. From e.low, Euler steps over
+    // a gap doubled from hi − lo until the positions (resolved to an ulp)
+    // are past the event. Where the force is continuous (undamped law B)
+    // either way costs nothing measurable. Where it jumps (damping at
+    // δ = 0) an O(h_sub · jump) velocity error remains: the midpoint rule's
+    // interior points near a segment's end are off the trajectory by
+    // O(h_sub² a), so some straddle the event (diagnosed on disk–disk
+    // impacts; a fix would stop the segments that far short of the event
+    // and cross the gap with the side of each force known).
     e.ydot.resize(y.size());
     right_hand_side(e.low, e.ydot);
     double gap = hi - lo;
