@@ -6,7 +6,8 @@
 //     energy change falls by ≥ 2^p/1.5 per halving of Δt (p = 4 gear4,
 //     5 gear5) — the criterion — at four phases of the time grid.
 //     The same for a disk sliding over a hexagon's corner, whose closest
-//     point passes the end of an edge.
+//     point passes the end of an edge; damped disks get the analytic
+//     spring–dashpot restitution to 1e-9.
 //  2. Off (the default), the step is the plain Gear step: the same bits as
 //     before the feature existed.
 //  3. The shipped `sprat collide` scene switches it on through the key; a
@@ -57,10 +58,10 @@ int nominal_order(const std::string& scheme) { return scheme == "gear4" ? 4 : 5;
 // of a few 1e-13 over the contact, which gear5's error (−1.5e-11 at 2e-7)
 // meets at 1e-7. Measured at grid phases 0, 0.25, 0.5, 0.75 (ΔE/E at
 // phase 0, then the per-halving ratios' range over the phases):
-//   gear5: −4.09e-7, −1.53e-8, −5.08e-10, −1.49e-11; ratios 26.5–27.8, 30.0–30.6, 33.1–34.5
+//   gear5: −4.08e-7, −1.53e-8, −5.00e-10, −1.46e-11; ratios 26.3–28.1, 29.8–30.7, 33.9–34.2
 //   gear4: +7.44e-6, +3.82e-7, +2.08e-8, +1.20e-9;   ratios 18.7–19.7, 18.2–18.4, 17.3–17.4
 // (without event_restart, test_energy's LawBCollision: ratios from −7 to 12;
-// ΔE/E = +1.2e-4 at Δt = 4e-7 instead of −5.1e-10).
+// ΔE/E = +1.2e-4 at Δt = 4e-7 instead of −5.0e-10).
 class EventRestartCollision : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EventRestartCollision, EnergyErrorFallsAtTheSchemesOrder) {
@@ -100,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(Gear, EventRestartCollision, ::testing::Values("gear4",
 // and leaving reach — 4 events. Δt from 4e-7 to 1e-7 s (ω0 Δt ≈ 0.05 to
 // 0.012). Measured ratios over the grid phases 0, 0.25, 0.5, 0.75 (from
 // 8e-7 the first halving gives 23.8–28.5 for gear5, 16.3–18.1 for gear4):
-//   gear5: +1.94e-9, +6.45e-11, +2.05e-12 at phase 0; ratios 29.5–30.3, 30.6–31.5
+//   gear5: +1.94e-9, +6.45e-11, +2.05e-12 at phase 0; ratios 29.5–30.2, 30.2–31.5
 //   gear4: −3.95e-8, −2.40e-9, −1.49e-10 at phase 0;  ratios 16.5–16.8, 16.2–16.5
 // (the plain gear5 step, phase 0.3, Δt 1.6e-6 → 2e-7: ΔE/E −8.3e-5,
 // +8.3e-6, −8.3e-7, +6.3e-7; ratios −10.1, −10.0, −1.3).
@@ -141,6 +142,47 @@ TEST_P(EventRestartCorner, EnergyErrorFallsAtTheSchemesOrder) {
 
 INSTANTIATE_TEST_SUITE_P(Gear, EventRestartCorner, ::testing::Values("gear4", "gear5"));
 
+// Law B disks head on with damping (test_energy's LawBDisks: the force
+// jumps at δ = 0, so the plain step's restitution error is first order,
+// 1e-3 at Δt = 1e-7 s for ζ = 0.5). With event_restart the jumps are
+// stepped across: at Δt = 5e-8 s (ω0 Δt ≈ 3e-3) the restitution is the
+// analytic e = exp(−γ_n t_c / 2) to 1e-9. Measured relative errors at
+// Δt = 2e-7, 1e-7, 5e-8: gear5 ζ = 0.05: −1.8e-11, −1.4e-12, +9.9e-14;
+// ζ = 0.5: −1.2e-10, −8.3e-11, +4.2e-12; gear4 ζ = 0.05: +2.0e-9, +1.2e-10,
+// +8.8e-12; ζ = 0.5: −1.3e-8, −9.1e-10, −3.5e-11 (CVODE, rtol 1e-12:
+// 1e-11–1e-9).
+class EventRestartDamped : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EventRestartDamped, RestitutionMatchesTheSpringDashpot) {
+  const std::string scheme = GetParam();
+  const double r = 0.005, dt = 5e-8;
+  for (const double zeta : {0.05, 0.5}) {
+    Scene s = test::bare_scene("spheropolygon", scheme, dt, kN);
+    s.integrator.event_restart = true;
+    ParticleSpec a, b;
+    a.vertices = {{0.0, 0.0}};
+    a.radius = r;
+    a.velocity = {0.5, 0.0};
+    b.vertices = {{2 * r + 1.03e-5 + 0.37 * dt, 0.0}};
+    b.radius = r;
+    b.velocity = {-0.5, 0.0};
+    s.particles = {a, b};
+    const double m = World::from_scene(s).particles().mass(0);
+    const double omega0 = std::sqrt(kN / effective_mass(m, m));
+    s.contact.gamma_n = 2 * zeta * omega0;
+    const double tc = kPi / std::sqrt(omega0 * omega0 - s.contact.gamma_n * s.contact.gamma_n / 4);
+    const double e_expected = std::exp(-s.contact.gamma_n * tc / 2);
+    World w = World::from_scene(s);
+    const CollisionReport c = run_collision(w, 0.01);
+    ASSERT_TRUE(c.touched && c.separated);
+    std::printf("law B disks, %s, event_restart, ζ = %.2f, dt = %.0e: e %.12f (analytic %.12f, rel. error %+.2e)\n",
+                scheme.c_str(), zeta, dt, c.restitution, e_expected, c.restitution / e_expected - 1);
+    EXPECT_NEAR(c.restitution / e_expected, 1.0, 1e-9) << "ζ " << zeta;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Gear, EventRestartDamped, ::testing::Values("gear4", "gear5"));
+
 
 // Off, World::step is the plain Gear step: the hexagon impact (gear5, Δt =
 // 2e-7) ends in the same bits as at commit be51f16, before event restarts
@@ -180,7 +222,7 @@ TEST(EventRestartScene, CollideSceneUsesIt) {
   const CollisionReport p = run_collision(plain, 0.05);
   std::printf("ΔE/E at dt = 4e-7: %+.3e with event_restart, %+.3e without\n", c.relative_energy_change,
               p.relative_energy_change);
-  EXPECT_LT(std::abs(c.relative_energy_change), 2e-9);  // measured −5.1e-10; without: +3.3e-5
+  EXPECT_LT(std::abs(c.relative_energy_change), 2e-9);  // measured −5.0e-10; without: +3.3e-5
   EXPECT_GT(std::abs(p.relative_energy_change), 100 * std::abs(c.relative_energy_change));
 }
 

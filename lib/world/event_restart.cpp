@@ -16,7 +16,8 @@
 //       with Gragg–Bulirsch–Stoer (order 12, integrators/extrapolation.hpp),
 //       breaking at each event: where a step's end has another structure
 //       than its start, bisect its length (re-integrating from the start)
-//       to ~1e-14 Δt and go on from the state just past the event;
+//       to ~1e-14 Δt, integrate up to 1e-12 Δt short of it in pieces that
+//       close in ten-fold, and cross it by an Euler step;
 //     ledger integrals and ξ back, neighbours, discrete sync (Δt = 0), as
 //       CVODE's event intervals do;
 //     restart the history at the grid point: accelerations sampled at
@@ -32,11 +33,10 @@
 // a coefficient that is a smooth function of the event time, so the energy
 // error falls at the scheme's order (tests/test_energy_events.cpp).
 // Limits: an event that comes and goes within one step (a graze shorter
-// than Δt) is not seen. Frictionless, undamped contacts are what the order
-// claim covers: with friction the Coulomb cap acts at step ends (first
-// order); with damping (the force jumps at δ = 0) the restitution of a
-// disk–disk impact is still off by 1e-6–1e-3, erratically in Δt, against
-// 1e-10 with CVODE (see integrate_across_events for the cause).
+// than Δt) is not seen. Friction keeps its first order (the Coulomb cap
+// acts at step ends, as with CVODE). Damping's force jump at δ = 0 is
+// stepped across like the corners (the graded approach in
+// integrate_across_events): the disks' restitution is analytic to ~1e-11.
 // Cost: every step pays one extra narrow phase (the structure); a bridged
 // step ~43 force evaluations per GBS step, ~45 GBS steps per event located,
 // 6 more per restart. Meant for collisions and few-body scenes; a packing
@@ -55,7 +55,8 @@ namespace {
 constexpr double kSampleSpacing = 1.0 / 8.0;  // τ / Δt of the restart samples
 constexpr double kBisectionFloor = 1e-14;     // event located to this fraction of the step
 constexpr int kMaxEventsPerStep = 64;         // beyond: accept the rest of the step unbroken
-constexpr int kMaxGapDoublings = 40;          // stepping past an event: 1e-14 Δt · 2^40 ≈ 0.01 Δt at most
+constexpr double kGradedStop = 1e-12;         // the graded approach to an event stops this fraction of Δt short
+constexpr int kMaxGapDoublings = 30;          // stepping past an event: 1e-12 Δt · 2^30 ≈ 1e-3 Δt at most
 
 // One-sided differentiation weights for samples at k = 0..5 (spacing 1):
 // f^(j)(0) ≈ Σ_k w[j−1][k] f(k), exact for polynomials of degree 5.
@@ -189,10 +190,8 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
       y.swap(e.trial);
       return;
     }
-    // Bisection: `lo` (state e.low) keeps the start's structure, `hi`
-    // (state e.best) does not.
+    // Bisection: `lo` keeps the start's structure, `hi` (state e.best) does not.
     double lo = 0, hi = rest;
-    e.low = y;
     e.best = e.trial;
     while (hi - lo > kBisectionFloor * span) {
       const double mid = 0.5 * (lo + hi);
@@ -201,26 +200,33 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
       structure_at(e.trial, e.probe);
       if (e.probe == start) {
         lo = mid;
-        e.low.swap(e.trial);
       } else {
         hi = mid;
         e.best.swap(e.trial);
       }
     }
-    // Go on from just past the event. Not from e.best: that integration
-    // ended with a force evaluation past the event, which Gragg's final
-    // smoothing weights by part of a substep. From e.low, Euler steps over
-    // a gap doubled from hi − lo until the positions (resolved to an ulp)
-    // are past the event. Where the force is continuous (undamped law B)
-    // either way costs nothing measurable. Where it jumps (damping at
-    // δ = 0) an O(h_sub · jump) velocity error remains: the midpoint rule's
-    // interior points near a segment's end are off the trajectory by
-    // O(h_sub² a), so some straddle the event (diagnosed on disk–disk
-    // impacts; a fix would stop the segments that far short of the event
-    // and cross the gap with the side of each force known).
+    // Go on from just past the event. The bisection's states will not do
+    // where the force jumps (damping at δ = 0): the midpoint rule's last
+    // point is off the trajectory by O(h_sub² a), so the final force
+    // evaluation (weighted by Gragg's smoothing) may fall past the event
+    // although the integration ends before it — an O(h_sub · jump) velocity
+    // error (measured: restitution off by 1e-6–1e-3). So: integrate again
+    // up to the event in pieces whose distance to it shrinks ten-fold each
+    // (each piece's last point then stays before the event), stop
+    // kGradedStop Δt short of it, and cross by an Euler step over a gap
+    // doubled until the positions (resolved to an ulp) are past it: the
+    // jump then costs O(gap). Continuous forces (undamped law B) need none
+    // of this but lose nothing by it.
+    double before = lo;  // distance from the piece's end to lo
+    e.low = y;
+    while (before > kGradedStop * span) {
+      const double next = std::max(0.1 * before, 0.5 * kGradedStop * span);
+      e.stepper.advance(e.low, before - next, rhs);
+      before = next;
+    }
     e.ydot.resize(y.size());
     right_hand_side(e.low, e.ydot);
-    double gap = hi - lo;
+    double gap = before + (hi - lo);
     bool crossed = false;
     for (int k = 0; k < kMaxGapDoublings && !crossed; ++k, gap *= 2) {
       for (std::size_t i = 0; i < y.size(); ++i) y[i] = e.low[i] + gap * e.ydot[i];
@@ -228,7 +234,7 @@ void World::integrate_across_events(std::vector<double>& y, double span) {
       crossed = e.probe != start;
     }
     if (crossed) {
-      done += lo + 0.5 * gap;  // the loop doubled gap once more after the crossing
+      done += lo - before + 0.5 * gap;  // the loop doubled gap once more after the crossing
     } else {
       y.swap(e.best);  // not crossed within the doublings: e.best is past it
       done += hi;
