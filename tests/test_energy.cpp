@@ -207,7 +207,9 @@ INSTANTIATE_TEST_SUITE_P(Gear, LawBSmoothContact, ::testing::Values("gear4", "ge
 // with a phase-dependent coefficient — measured at Δt = 1e-7: 5e-4
 // (ζ = 0.05), 2e-3 (ζ = 0.5), 1.5e-3 (ζ = 0.9); it needs Δt ≲ 1e-8 to stay
 // below 1e-3. Measured at Δt = 1e-9: duration errors ≤ 2e-10, restitution
-// errors 5e-10, 1.1e-6, 3.3e-5, 8.7e-5 for ζ = 0, 0.05, 0.5, 0.9.
+// errors 5e-10, 1.1e-6, 3.3e-5, 8.7e-5 for ζ = 0, 0.05, 0.5, 0.9. (With
+// [integrator] event_restart the jumps are stepped across: 1e-11 at
+// Δt = 5e-8, tests/test_energy_events.cpp.)
 // ---------------------------------------------------------------------------
 
 class LawBDisks : public ::testing::TestWithParam<double> {};
