@@ -38,8 +38,8 @@
 // stepped across like the corners (the graded approach in
 // integrate_across_events): the disks' restitution is analytic to ~1e-11.
 // Cost: every step pays one extra narrow phase (the structure); a bridged
-// step ~43 force evaluations per GBS step, ~45 GBS steps per event located,
-// 6 more per restart. Meant for collisions and few-body scenes; a packing
+// step ~43 force evaluations per GBS step, ~60 GBS steps per event
+// (bisection and the graded approach), 6 more per restart. Meant for collisions and few-body scenes; a packing
 // where some contact changes every step would be bridged every step.
 #include <algorithm>
 #include <array>
