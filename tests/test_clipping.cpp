@@ -789,6 +789,29 @@ TEST(Clipping, RandomPairsMatchExactBooleanOperations) {
   err.print("random");
 }
 
+// intersect_convex's sign-matrix fast path traces the chase's own cycle from
+// the chase's first crossing: the same bits, so switching paths (a sign within
+// its error bound sends a pair to the chase) never moves a simulation.
+TEST(Clipping, FastPathGivesTheChaseBitForBit) {
+  Generator g(31);
+  int compared = 0;
+  for (int trial = 0; trial < 20000 && !::testing::Test::HasFailure(); ++trial) {
+    const auto [P, Q] = random_pair(g);
+    const Overlap fast = sprat::intersect_convex(P, Q);
+    Overlap chased;
+    ASSERT_TRUE(sprat::detail::intersect_convex_chase(P, Q, chased));
+    EXPECT_EQ(fast.area, chased.area) << "trial " << trial;
+    EXPECT_EQ(fast.centroid, chased.centroid) << "trial " << trial;
+    ASSERT_EQ(fast.vertex_count, chased.vertex_count) << "trial " << trial;
+    for (int k = 0; k < fast.vertex_count; ++k) EXPECT_EQ(fast.vertices[k], chased.vertices[k]) << "trial " << trial;
+    ASSERT_EQ(fast.crossing_count, chased.crossing_count) << "trial " << trial;
+    for (int k = 0; k < fast.crossing_count; ++k) EXPECT_EQ(fast.crossings[k], chased.crossings[k]) << "trial " << trial;
+    EXPECT_EQ(sprat::contact_line(fast), sprat::contact_line(chased));
+    compared += fast.area > 0;
+  }
+  EXPECT_GT(compared, 15000);
+}
+
 TEST(Clipping, SutherlandHodgmanFallbackMatchesToo) {
   Generator g(99);
   Errors err;

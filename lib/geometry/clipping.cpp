@@ -1,8 +1,10 @@
 #include "geometry/clipping.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <utility>
 
 namespace sprat {
@@ -289,6 +291,18 @@ struct NoRefinement {
   PointDD operator()(const Trace& trace, int k) const { return {{trace.point[k].x(), 0.0}, {trace.point[k].y(), 0.0}}; }
 };
 
+// Refines the crossings of P's and Q's edges (named by their heads) in
+// double-double.
+struct EdgeRefinement {
+  std::span<const Vec2> P, Q;
+  PointDD operator()(const Trace& t, int k) const {
+    if (t.source[k] != Source::kEdgeCrossing) return NoRefinement{}(t, k);
+    const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
+    const int i = t.edge_p[k], j = t.edge_q[k];
+    return crossing_point_dd(P[i == 0 ? n - 1 : i - 1], P[i], Q[j == 0 ? m - 1 : j - 1], Q[j]);
+  }
+};
+
 // Estimated error of the centroid from rounding the corners to doubles,
 // relative to the polygons' size, above which it is recomputed: a thin
 // overlap (width w, length L) magnifies the rounding u|x| by L/w.
@@ -555,12 +569,211 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
   }
   if (!closed) return false;
   if (crossing_events % 2 != 0) return false;
-  const auto refine = [&](const Trace& t, int k) {
-    if (t.source[k] != Source::kEdgeCrossing) return NoRefinement{}(t, k);
-    const int i = t.edge_p[k], j = t.edge_q[k];
-    return crossing_point_dd(P[i == 0 ? n - 1 : i - 1], P[i], Q[j == 0 ? m - 1 : j - 1], Q[j]);
+  return finalize(trace, out, EdgeRefinement{P, Q}, size);
+}
+
+
+// ---------------------------------------------------------------------------
+// The sign-matrix intersection: the fast path of intersect_convex.
+//
+// Sketch:
+//   1. Every vertex of P against every edge of Q, and every vertex of Q
+//      against every edge of P: the floating-point orientation with its
+//      error bound (the filter of det_sign, same arithmetic), as bit masks —
+//      column j: which P vertices lie left of Q's edge j. Straight-line code,
+//      no exact fallback: a sign within its bound (a vertex within ~1e-16 of
+//      an edge line: touching, shared edges, the test suite's grids) gives up
+//      and the caller runs the chase, which decides it exactly. Otherwise the
+//      signs are the exact ones, no sign is zero, and the perturbation of the
+//      chase changes nothing: both describe the same configuration.
+//   2. An empty column (all of P right of an edge of Q, or vice versa) is a
+//      separating axis: no overlap (for convex polygons one exists among the
+//      edges whenever the interiors are disjoint, so no other test is needed).
+//   3. P's edge i (P[i−1]→P[i]) and Q's edge j cross iff the endpoints of
+//      each lie on opposite sides of the other's line: two XORs of masks.
+//      P enters Q there if P[i] is left of edge j, else it leaves. A segment
+//      meets a convex polygon's boundary at most twice (one entry, one exit),
+//      so each edge of P has at most one entry and one exit, the entry first
+//      along the edge when it has both (then both its ends lie outside), and
+//      likewise for Q (∂Q enters P where ∂P leaves Q).
+//   4. The overlap's boundary, from the first entry: along ∂P, emitting P's
+//      vertices, up to the exit on the current edge; then along ∂Q from that
+//      exit's Q edge, emitting Q's vertices, up to the next crossing on the
+//      current Q edge (an entry of P); repeat until the first entry comes
+//      back. No crossing: P inside Q, Q inside P, or disjoint, by the masks.
+// The points and their boundary flags are those the chase traces, the same
+// crossings computed by the same function; only the first point of the cycle
+// may differ (area and centroid are summed about it: rounding-level changes).
+// Cost: 2nm filtered orientations without a data-dependent branch, then O(k)
+// for an overlap of k corners — against the chase's ≈ n + m advances, each
+// with branches on the geometry that a predictor cannot learn. Hand-written
+// because CGAL's exact Boolean operations (the test oracle) cost microseconds
+// per pair and allocate, and neither Eigen nor FCL intersects polygons.
+
+// Largest polygons it takes (bit masks; the 2nm signs grow faster than the
+// chase's n + m advances); larger ones are chased.
+constexpr int kMatrixMax = 16;
+
+enum class MatrixResult : std::uint8_t { kTraced, kUnsure };
+
+// Two doubles per operation (GCC/Clang vector extensions: SSE2 on x86-64,
+// NEON on ARM, plain code elsewhere). The compilers do not vectorise the mask
+// loop below by themselves (measured: scalar, ≈ 17 instructions per sign).
+using Lanes = double __attribute__((vector_size(16)));
+using LaneBits = std::int64_t __attribute__((vector_size(16)));
+
+// A polygon's coordinates as two arrays, padded to an even count with a copy
+// of the last vertex (its signs are certain when that vertex's are).
+struct SoaPolygon {
+  alignas(16) std::array<double, kMatrixMax> x, y;
+  int count = 0;   // real vertices
+  int padded = 0;  // count rounded up to even
+};
+
+void to_soa(std::span<const Vec2> V, SoaPolygon& s) {
+  s.count = static_cast<int>(V.size());
+  s.padded = (s.count + 1) & ~1;
+  for (int k = 0; k < s.padded; ++k) {
+    const Vec2& v = V[static_cast<std::size_t>(std::min(k, s.count - 1))];
+    s.x[static_cast<std::size_t>(k)] = v.x(), s.y[static_cast<std::size_t>(k)] = v.y();
+  }
+}
+
+inline Lanes load_lanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline Lanes abs_lanes(Lanes v) { return std::bit_cast<Lanes>(std::bit_cast<LaneBits>(v) & INT64_MAX); }
+
+// Bit k set ⇔ B[k] is strictly left of the directed edge a1→a2, by the
+// filter of det_sign (same expression, same bound: certain signs are the
+// exact ones); `unsure` set when some sign is within its bound (or NaN).
+inline std::uint32_t left_mask(const Vec2& a1, const Vec2& a2, const SoaPolygon& B, bool& unsure) {
+  const double dx = a2.x() - a1.x(), dy = a2.y() - a1.y();
+  const double ax = a1.x(), ay = a1.y();
+  LaneBits bits = {0, 0}, weight = {1, 2}, certain = {-1, -1};
+  for (int k = 0; k < B.padded; k += 2) {
+    const Lanes left = dx * (load_lanes(&B.y[static_cast<std::size_t>(k)]) - ay);
+    const Lanes right = dy * (load_lanes(&B.x[static_cast<std::size_t>(k)]) - ax);
+    const Lanes det = left - right;
+    const Lanes bound = kDetErrorBound * (abs_lanes(left) + abs_lanes(right));
+    bits |= (det > bound) & weight;
+    certain &= abs_lanes(det) > bound;
+    weight <<= 2;
+  }
+  unsure |= (certain[0] & certain[1]) == 0;
+  return static_cast<std::uint32_t>(bits[0] | bits[1]) & ((std::uint32_t{1} << B.count) - 1);
+}
+
+// Bit i of the result: bits i−1 and i of `mask` differ (cyclic, `count` bits).
+inline std::uint32_t flips(std::uint32_t mask, int count) {
+  const std::uint32_t all = (std::uint32_t{1} << count) - 1;
+  return mask ^ (((mask << 1) | (mask >> (count - 1))) & all);
+}
+
+MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, const SoaPolygon& p_soa,
+                          const SoaPolygon& q_soa, Trace& trace) {
+  trace.count = 0;
+  trace.overflow = false;
+  const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
+  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge{}, q_left_of_p_edge{};  // [j]: P vertices; [i]: Q vertices
+  bool unsure = false;
+  std::uint32_t p_inside = (std::uint32_t{1} << n) - 1, q_inside = (std::uint32_t{1} << m) - 1;
+  const std::uint32_t all_p = p_inside, all_q = q_inside;
+  for (int j = 0; j < m; ++j) {
+    const std::uint32_t c = left_mask(Q[j == 0 ? m - 1 : j - 1], Q[j], p_soa, unsure);
+    if (unsure) return MatrixResult::kUnsure;
+    if (c == 0) return MatrixResult::kTraced;  // Q's edge j separates: empty
+    p_left_of_q_edge[j] = c;
+    p_inside &= c;
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::uint32_t c = left_mask(P[i == 0 ? n - 1 : i - 1], P[i], q_soa, unsure);
+    if (unsure) return MatrixResult::kUnsure;
+    if (c == 0) return MatrixResult::kTraced;
+    q_left_of_p_edge[i] = c;
+    q_inside &= c;
+  }
+
+  // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
+  // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
+  std::array<std::int8_t, kMatrixMax> exit_q, entry_p;
+  exit_q.fill(-1), entry_p.fill(-1);
+  int crossings = 0;
+  for (int j = 0; j < m; ++j)
+    for (std::uint32_t f = flips(p_left_of_q_edge[j], n); f != 0; f &= f - 1) {
+      const int i = std::countr_zero(f);
+      if (!((flips(q_left_of_p_edge[i], m) >> j) & 1)) continue;
+      ++crossings;
+      if ((p_left_of_q_edge[j] >> i) & 1) {
+        entry_p[j] = static_cast<std::int8_t>(i);
+      } else {
+        exit_q[i] = static_cast<std::int8_t>(j);
+      }
+    }
+  if (crossings == 0) {
+    if (p_inside == all_p) {
+      for (const Vec2& p : P) trace.emit(p, true);
+    } else if (q_inside == all_q) {
+      for (const Vec2& q : Q) trace.emit(q, false);
+    }
+    return MatrixResult::kTraced;  // contained, or disjoint (then empty)
+  }
+
+  // Start where the chase meets its first crossing, so that the trace is the
+  // chase's own cycle from the same point and area, centroid and contact
+  // line come out bit for bit as the chase's (the fallback and the tests'
+  // reference): from the facing edges, the chase's advance rule on the
+  // signs above and the (filtered) turn of the two edges.
+  const Vec2 p_centre = vertex_mean(P), towards_q = vertex_mean(Q) - p_centre;
+  int i = support(P, towards_q), j = support(Q, Vec2(-towards_q));
+  for (int step = 0;; ++step) {
+    if (step > 2 * (n + m)) return MatrixResult::kUnsure;
+    const int i1 = i == 0 ? n - 1 : i - 1, j1 = j == 0 ? m - 1 : j - 1;
+    const std::uint32_t p_sides = p_left_of_q_edge[j], q_sides = q_left_of_p_edge[i];
+    const bool side_a = (p_sides >> i) & 1, side_b = (q_sides >> j) & 1;
+    if (side_a != static_cast<bool>((p_sides >> i1) & 1) && side_b != static_cast<bool>((q_sides >> j1) & 1)) break;
+    const Vec2 &pa1 = P[i1], &pa = P[i], &qb1 = Q[j1], &qb = Q[j];
+    const double left = (pa.x() - pa1.x()) * (qb.y() - qb1.y()), right = (pa.y() - pa1.y()) * (qb.x() - qb1.x());
+    const double turn = left - right;
+    if (!(std::abs(turn) > kDetErrorBound * (std::abs(left) + std::abs(right)))) return MatrixResult::kUnsure;
+    if (turn > 0 ? side_b : !side_a)
+      i = i + 1 == n ? 0 : i + 1;
+    else
+      j = j + 1 == m ? 0 : j + 1;
+  }
+  const int first_i = i, first_j = j;
+  bool on_p = (p_left_of_q_edge[j] >> i) & 1;  // P enters Q at the first crossing
+  const auto emit_crossing = [&](bool enters_q) {
+    const Crossing x = crossing_point(P[i == 0 ? n - 1 : i - 1], P[i], Q[j == 0 ? m - 1 : j - 1], Q[j], 1, 1, 1, 1);
+    trace.emit(x.point, enters_q, false, Source::kEdgeCrossing, i, j);
   };
-  return finalize(trace, out, refine, size);
+  emit_crossing(on_p);
+  int visited = 1, steps = 0;
+  const int max_steps = 2 * (n + m);
+  for (;;) {
+    if (on_p) {
+      while (exit_q[i] < 0) {  // along ∂P inside Q
+        trace.emit(P[i], true);
+        i = i + 1 == n ? 0 : i + 1;
+        if (++steps > max_steps) return MatrixResult::kUnsure;
+      }
+      j = exit_q[i];  // P leaves Q, ∂Q enters P on Q's edge j
+    } else {
+      while (entry_p[j] < 0) {  // along ∂Q inside P
+        trace.emit(Q[j], false);
+        j = j + 1 == m ? 0 : j + 1;
+        if (++steps > max_steps) return MatrixResult::kUnsure;
+      }
+      i = entry_p[j];  // ∂Q leaves P, P enters Q on P's edge i
+    }
+    on_p = !on_p;
+    if (i == first_i && j == first_j) break;
+    emit_crossing(on_p);
+    ++visited;
+  }
+  return visited == crossings ? MatrixResult::kTraced : MatrixResult::kUnsure;
 }
 
 }  // namespace
@@ -625,8 +838,21 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
   Overlap out;
   if (!sizes_supported(P.size(), Q.size())) return out;
   const Box p_box = box_of(P), q_box = box_of(Q);
-  if (apart(p_box, q_box) || facing_edges_separate(P, Q, std::max(p_box.extent(), q_box.extent()))) return out;
-  if (!chase(P, Q, std::min(p_box.extent(), q_box.extent()), out)) out = detail::intersect_convex_clip(P, Q);
+  if (apart(p_box, q_box)) return out;
+  const double size = std::min(p_box.extent(), q_box.extent());
+  if (P.size() <= kMatrixMax && Q.size() <= kMatrixMax) {
+    SoaPolygon p_soa, q_soa;
+    to_soa(P, p_soa), to_soa(Q, q_soa);
+    Trace trace;
+    if (matrix_trace(P, Q, p_soa, q_soa, trace) == MatrixResult::kTraced && finalize(trace, out, EdgeRefinement{P, Q}, size))
+      return out;
+  }
+  // Unsure signs (nearly degenerate contacts) or large polygons: the exact chase.
+  if (facing_edges_separate(P, Q, std::max(p_box.extent(), q_box.extent()))) {
+    clear(out);
+    return out;
+  }
+  if (!chase(P, Q, size, out)) out = detail::intersect_convex_clip(P, Q);
   return out;
 }
 
