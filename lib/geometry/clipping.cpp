@@ -630,13 +630,19 @@ struct SoaPolygon {
   int padded = 0;  // count rounded up to even
 };
 
-void to_soa(std::span<const Vec2> V, SoaPolygon& s) {
+// Fills `s` and returns the bounding box (the same as box_of: min and max
+// are exact), in one pass.
+Box to_soa(std::span<const Vec2> V, SoaPolygon& s) {
   s.count = static_cast<int>(V.size());
   s.padded = (s.count + 1) & ~1;
+  double x_lo = V[0].x(), x_hi = x_lo, y_lo = V[0].y(), y_hi = y_lo;
   for (int k = 0; k < s.padded; ++k) {
     const Vec2& v = V[static_cast<std::size_t>(std::min(k, s.count - 1))];
     s.x[static_cast<std::size_t>(k)] = v.x(), s.y[static_cast<std::size_t>(k)] = v.y();
+    x_lo = std::min(x_lo, v.x()), x_hi = std::max(x_hi, v.x());
+    y_lo = std::min(y_lo, v.y()), y_hi = std::max(y_hi, v.y());
   }
+  return {Vec2(x_lo, y_lo), Vec2(x_hi, y_hi)};
 }
 
 inline Lanes load_lanes(const double* p) {
@@ -837,14 +843,15 @@ Overlap intersect_convex_clip(std::span<const Vec2> P, std::span<const Vec2> Q) 
 Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
   Overlap out;
   if (!sizes_supported(P.size(), Q.size())) return out;
-  const Box p_box = box_of(P), q_box = box_of(Q);
+  const bool small = P.size() <= kMatrixMax && Q.size() <= kMatrixMax;
+  SoaPolygon p_soa, q_soa;
+  const Box p_box = small ? to_soa(P, p_soa) : box_of(P), q_box = small ? to_soa(Q, q_soa) : box_of(Q);
   if (apart(p_box, q_box)) return out;
   const double size = std::min(p_box.extent(), q_box.extent());
-  if (P.size() <= kMatrixMax && Q.size() <= kMatrixMax) {
-    SoaPolygon p_soa, q_soa;
-    to_soa(P, p_soa), to_soa(Q, q_soa);
+  if (small) {
     Trace trace;
-    if (matrix_trace(P, Q, p_soa, q_soa, trace) == MatrixResult::kTraced && finalize(trace, out, EdgeRefinement{P, Q}, size))
+    if (matrix_trace(P, Q, p_soa, q_soa, trace) == MatrixResult::kTraced &&
+        finalize(trace, out, EdgeRefinement{P, Q}, size))
       return out;
   }
   // Unsure signs (nearly degenerate contacts) or large polygons: the exact chase.
