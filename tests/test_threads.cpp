@@ -12,8 +12,11 @@ using namespace sprat;
 namespace {
 
 // 60 × 60 Voronoi grains packed a little closer than touching (spacing
-// 0.999): ~3,600 grains, well over World's threshold for threads (4,096
+// 0.999): ~3,600 grains, well over World's threshold for threads (1,024
 // candidate pairs), and thousands of overlapping contacts from the first step.
+// World then measures both ways and keeps the faster: its first force
+// evaluations run on threads whatever the machine's load, later ones when
+// threads win (and as probes), so the two-thread run mixes both paths.
 std::vector<Vec2> run(int threads, int steps) {
   omp_set_num_threads(threads);
   Scene s;

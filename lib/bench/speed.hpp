@@ -15,7 +15,8 @@
 // One case: the packing built into a World, `warmup` untimed steps (the
 // contact table and the neighbour list warm), then `steps` timed steps with
 // OpenMP limited to `threads` (World evaluates pairs in parallel only from
-// 4096 pairs on: smaller cases run on one thread whatever is asked). Memory:
+// 1024 pairs on, and only while that measures faster than one thread: see
+// World::pair_forces). Memory:
 // the growth of the heap in use (glibc mallinfo2) from before the World was
 // built to after the warm-up, per particle — everything the World holds —
 // and the contact table's own share.

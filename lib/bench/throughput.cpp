@@ -253,8 +253,8 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.scheme = s.scheme;
   Scene run = throughput_packing(s, r.prepare_seconds, r.packing);
   run.integrator.scheme = s.scheme;
-  // One thread unless asked: the peer runs on one core (and from 4096 pairs
-  // World would take every core OpenMP offers).
+  // One thread unless asked: the peer runs on one core (and from 1024 pairs
+  // World would take every core OpenMP offers when that measures faster).
   const int threads_before = omp_get_max_threads();
   omp_set_num_threads(s.threads);
   World w = World::from_scene(run);

@@ -53,7 +53,7 @@ struct ThroughputSettings {
   int steps = 2000;        // timed steps
   int warmup = 200;        // untimed steps before them (contact table warm)
   std::string scheme = "verlet";
-  int threads = 1;         // OpenMP threads of the timed run (World threads pairs from 4096 on: N ≳ 1,400 here)
+  int threads = 1;         // OpenMP threads of the timed run (World may thread pairs from 1024 on: N ≳ 350 here)
   std::uint64_t seed = 1;
   // Shapes (gen_polygons.py).
   double core_radius = 0.5;   // R0: the core's equal-area radius

@@ -1,5 +1,7 @@
 #include "world/world.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -215,8 +217,32 @@ WallBody World::wall_body(int w) const {
 }
 
 namespace {
-constexpr std::ptrdiff_t kParallelPairs = 4096;
+// Threads from this many candidate pairs on (see pair_forces).
+constexpr std::ptrdiff_t kParallelPairs = 1024;
+// Pairs per chunk handed to a thread: small enough that a thread whose core
+// is taken (a shared machine) leaves its share to the other instead of
+// holding up the step, large enough that the handing out is negligible.
+constexpr int kPairChunk = 64;
+// Probe the slower mode once in this many calls (a probe of threads on a
+// loaded machine costs up to ~10 serial loops: ≤ 4 % at 256), and let a
+// mode's mean count only after its first samples (the first parallel region
+// starts the threads).
+constexpr std::uint64_t kProbeEvery = 256;
+constexpr int kWarmSamples = 3;
 }  // namespace
+
+bool World::ThreadChoice::pick() {
+  ++calls;
+  if (samples[1] < kWarmSamples) return true;
+  if (samples[0] < kWarmSamples) return false;
+  const bool faster = seconds[1] < seconds[0];
+  return calls % kProbeEvery == 0 ? !faster : faster;
+}
+
+void World::ThreadChoice::record(bool threaded, double seconds_taken) {
+  const std::size_t k = threaded ? 1 : 0;
+  seconds[k] = samples[k]++ < kWarmSamples ? seconds_taken : 0.75 * seconds[k] + 0.25 * seconds_taken;
+}
 
 // Pairs are independent: each is evaluated into its own slot of
 // `pair_result_` (in parallel with OpenMP), then the slots are added to the
@@ -228,10 +254,17 @@ void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
   const auto pairs = contacts_.pairs();
   const auto count = static_cast<std::ptrdiff_t>(pairs.size());
   pair_result_.resize(pairs.size());
-  // Threads only pay on large tables: a parallel region per step costs more
-  // than a few hundred pairs of narrow phase (measured at 100 grains, ~300
-  // pairs: 13,300 steps/s on one thread, 1,600 on two with the cores shared).
-#pragma omp parallel for schedule(static) if (count >= kParallelPairs)
+  // Threads only pay on tables of some size: a parallel region per step costs
+  // more than a few hundred pairs of narrow phase (measured at 100 grains,
+  // ~300 pairs: 13,300 steps/s on one thread, 1,600 on two with the cores
+  // shared, static schedule), and on a loaded machine not at all (400
+  // grains, load 9 on 2 cores: 8e4–1.3e5 particle-steps/s on two threads,
+  // 7.8e5–9.6e5 on one), hence the measured choice. Dynamic chunks: the
+  // slots make the order of evaluation irrelevant to the result.
+  const bool may_thread = count >= kParallelPairs && omp_get_max_threads() > 1;
+  const bool threaded = may_thread && thread_choice_.pick();
+  const auto start = std::chrono::steady_clock::now();
+#pragma omp parallel for schedule(dynamic, kPairChunk) if (threaded)
   for (std::ptrdiff_t p = 0; p < count; ++p) {
     PairContact& c = pairs[static_cast<std::size_t>(p)];
     PairResult& r = pair_result_[static_cast<std::size_t>(p)];
@@ -249,6 +282,8 @@ void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
       r.torque_i -= cross(Vec2(point - xi), f);
     });
   }
+  if (may_thread)
+    thread_choice_.record(threaded, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const PairResult& r = pair_result_[p];
     if (!r.active) continue;

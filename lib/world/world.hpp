@@ -135,6 +135,19 @@ class World {
     bool active = false;  // touched (otherwise all of it is zero)
   };
   std::vector<PairResult> pair_result_;
+  // Whether the pair loop runs on threads, chosen by measuring both ways (the
+  // slots make the result independent of the choice): on a shared machine a
+  // thread that waits for a core holds up every step, and one thread wins.
+  // Keeps a running mean of the loop's wall time per mode, runs the faster,
+  // and now and then tries the other (world.cpp).
+  struct ThreadChoice {
+    std::array<double, 2> seconds{};  // [threaded]
+    std::array<int, 2> samples{};
+    std::uint64_t calls = 0;
+    bool pick();
+    void record(bool threaded, double seconds_taken);
+  };
+  ThreadChoice thread_choice_;
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
   std::array<double, 4> held_wall_position_{};
