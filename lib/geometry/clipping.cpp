@@ -704,7 +704,7 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
 
   // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
-  std::array<std::int8_t, kMatrixMax> exit_q, entry_p;
+  std::array<int, kMatrixMax> exit_q, entry_p;
   exit_q.fill(-1), entry_p.fill(-1);
   int crossings = 0;
   for (int j = 0; j < m; ++j)
@@ -713,9 +713,9 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
       if (!((flips(q_left_of_p_edge[i], m) >> j) & 1)) continue;
       ++crossings;
       if ((p_left_of_q_edge[j] >> i) & 1) {
-        entry_p[j] = static_cast<std::int8_t>(i);
+        entry_p[j] = i;
       } else {
-        exit_q[i] = static_cast<std::int8_t>(j);
+        exit_q[i] = j;
       }
     }
   if (crossings == 0) {

@@ -4,7 +4,12 @@
 // Algorithm (O(n+m)): O'Rourke, Chien, Olson & Naddor (1982), "A new linear
 // algorithm for intersecting convex polygons" — advance one edge of each
 // polygon at a time, emitting vertices and boundary crossings in
-// counter-clockwise order of the overlap.
+// counter-clockwise order of the overlap. Fast path (polygons of ≤ 16
+// vertices, every vertex–edge sign clear of its rounding bound, i.e. all but
+// nearly degenerate contacts): the 2nm signs as bit masks, computed without
+// data-dependent branches, give the crossings directly, and the overlap is
+// traced from them, starting where the chase would: the same result, bit for
+// bit, at about half the cost (clipping.cpp, matrix_trace).
 //
 // Robustness: every decision (side of a line, do two edges cross) is an exact
 // sign (floating-point filter, exact fallback), evaluated on a symbolically
