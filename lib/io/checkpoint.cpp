@@ -109,6 +109,7 @@ void CheckpointReader::fail(const std::string& what) const { throw CheckpointErr
 
 void CheckpointReader::bytes(void* p, std::size_t n) {
   if (n > payload_.size() - at_) fail("ends early (written by a different sprat build?)");
+  if (n == 0) return;  // an empty array: p may be null, which memcpy must not see
   std::memcpy(p, payload_.data() + at_, n);
   at_ += n;
 }
