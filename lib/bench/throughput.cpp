@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "geometry/spheropolygon.hpp"
+#include "io/csv.hpp"
 #include "io/sample_file.hpp"
 #include "measure/measurements.hpp"
 
@@ -239,7 +240,7 @@ Scene throughput_packing(const ThroughputSettings& s, double& prepare_seconds, s
   Scene packed = snapshot_scene(base, w);
   prepare_seconds = seconds_since(start);
   if (!path.empty()) {
-    std::filesystem::create_directories(s.cache_dir);
+    create_folder(s.cache_dir);
     write_text_file(path, write_scene(packed, "prepared by `sprat bench throughput` (lib/bench/throughput.hpp): " +
                                                   preparation_key(s)));
   }

@@ -276,7 +276,8 @@ void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
   // slots make the order of evaluation irrelevant to the result.
   const bool may_thread = count >= kParallelPairs && omp_get_max_threads() > 1;
   const bool threaded = may_thread && thread_choice_.pick();
-  const auto start = std::chrono::steady_clock::now();
+  // Timed only while both modes are possible: no clock read otherwise.
+  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
 #pragma omp parallel for schedule(dynamic, kPairChunk) if (threaded)
   for (std::ptrdiff_t p = 0; p < count; ++p) {
     PairContact& c = pairs[static_cast<std::size_t>(p)];
