@@ -21,7 +21,7 @@ add_library(sprat_core STATIC
 target_include_directories(sprat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sprat_core
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial sprat_warnings)
+  PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial OpenMP::OpenMP_CXX sprat_warnings)
 
 add_library(sprat_lib STATIC
   packing/sample.cpp

@@ -1,10 +1,12 @@
-// Same inputs, same bits, whatever the thread count: the pair forces are
-// evaluated in parallel into per-pair slots and added in pair order.
+// Same inputs, same bits, whatever the thread count: pair and wall forces
+// are evaluated in parallel into per-contact slots, and each particle adds its
+// slots in table order (World::sum_forces), for both laws.
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cstdio>
 
+#include "packing/sample.hpp"
 #include "world/world.hpp"
 
 using namespace sprat;
@@ -17,32 +19,45 @@ namespace {
 // World then measures both ways and keeps the faster: its first force
 // evaluations run on threads whatever the machine's load, later ones when
 // threads win (and as probes), so the two-thread run mixes both paths.
-std::vector<Vec2> run(int threads, int steps) {
+// The walls are set a little inside the sample: the outer grains press on them.
+std::vector<Vec2> run(const std::string& law, int threads, int steps) {
   omp_set_num_threads(threads);
   Scene s;
   SampleSettings sample;
   sample.cells_x = sample.cells_y = 60;
   sample.spacing = 0.999;
+  if (law == "spheropolygon") sample.radius = 0.05 * sample.cell_size;
   s.sample = sample;
+  s.contact.law = law;
   s.integrator.dt = 1e-6;
+  s.walls.position = enclosing_walls(scene_particles(s), -0.1);  // a tenth of a grain inside the outermost vertices
   World w = World::from_scene(s);
   EXPECT_GT(w.contacts().pairs().size(), 4096u) << "below the threshold: the test would run one thread";
   const double start = omp_get_wtime();
   for (int k = 0; k < steps; ++k) w.step();
   std::printf("%d thread(s): %.1f steps/s (%zu particles; informational, the machine is shared)\n", threads,
               steps / (omp_get_wtime() - start), w.particles().size());
-  int touching = 0;
+  int touching = 0, on_walls = 0;
   for (const PairContact& c : w.contacts().pairs()) touching += c.state.touching;
+  for (const ContactState& c : w.contacts().walls()) on_walls += c.touching;
   EXPECT_GT(touching, 1000);
+  EXPECT_GE(on_walls, 4) << "each wall should touch the sample";
   std::vector<Vec2> out = w.particles().position;
   for (std::size_t i = 0; i < w.particles().size(); ++i) out.emplace_back(w.particles().angle[i], w.particles().angular_velocity[i]);
+  for (int k = 0; k < kWallCount; ++k) out.emplace_back(w.walls().position[k], w.walls().force[k]);
+  const EnergyAccumulators& e = w.energy();
+  out.emplace_back(e.normal_work, e.damping);
   return out;
 }
 
+class Threads : public ::testing::TestWithParam<std::string> {};
+
 }  // namespace
 
-TEST(Threads, OneAndTwoThreadsGiveTheSameBits) {
-  const std::vector<Vec2> one = run(1, 30), two = run(2, 30);
+INSTANTIATE_TEST_SUITE_P(Laws, Threads, ::testing::Values("overlap_area", "spheropolygon"));
+
+TEST_P(Threads, OneAndTwoThreadsGiveTheSameBits) {
+  const std::vector<Vec2> one = run(GetParam(), 1, 30), two = run(GetParam(), 2, 30);
   ASSERT_EQ(one.size(), two.size());
   std::size_t differ = 0;
   for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];

@@ -1,35 +1,48 @@
 #!/usr/bin/python3
-"""The paper's two accuracy checks (section 2), on a prepared sample:
+"""The paper's two accuracy checks (section 2), on one prepared sample:
 
 1. ratcheting rate against the time step for gear5 (the paper: < 3 % change
-   for dt < 0.15 sqrt(m_min/k_n));
+   for dt < 0.15 sqrt(m_min/k_n), found with 2000 cycles per dt);
 2. round-off sensitivity: an ensemble of runs whose initial positions differ
    by 1e-15 l ([loading] perturbation), the spread of the rate (the paper's
    two-compiler test: 1.7 %).
 
-    validation/accuracy_checks.py [--scene SCENE] [--out DIR] [--sprat BIN]
-        [--factors 0.04,0.08,0.12,0.15,0.2] [--ensemble 5] [--cycles N]
+    validation/accuracy_checks.py [--scene SCENE] [--sample PREPARED] [--out DIR]
+        [--sprat BIN] [--factors 0.05,0.1,0.15,0.2] [--base-factor 0.1]
+        [--ensemble 5] [--cycles N] [--jobs J]
 
 The rate is the least-squares slope of gamma_N over the second half of the
-cycles (as `sprat compare`). Default scene: validation/scenes/quickstart.toml
-(100 grains, law A; the 400-grain sample is the same command with
---scene validation/scenes/table1.toml, hours instead of minutes).
+cycles (as `sprat compare`), given with its standard error (from the
+scatter about the line). Every case is an ordinary `sprat ratchet` run in
+DIR/<case>; a case whose folder has checkpoints is resumed (and extended
+when --cycles grew), so an interrupted or too short set of runs continues
+where it stopped. Writes DIR/accuracy.csv and DIR/accuracy.png.
+Default scene: validation/scenes/quickstart.toml (100 grains, law A);
+the paper's sample: --scene validation/scenes/table1.toml.
 """
 import argparse
+import concurrent.futures
 import csv
+import glob
 import os
 import subprocess
 import sys
 
 
 def rate(cycles_csv):
+    """Slope of gamma_N over the second half of the cycles, its standard error, the cycles fitted."""
     rows = list(csv.DictReader(open(cycles_csv)))
     n = [float(r["N"]) for r in rows]
     g = [float(r["gamma_N"]) for r in rows]
     h = len(n) // 2
     x, y = n[h:], g[h:]
+    if len(x) < 3:
+        sys.exit(f"{cycles_csv}: {len(rows)} cycles, too few for a rate (need at least 6)")
     mx, my = sum(x) / len(x), sum(y) / len(y)
-    return sum((a - mx) * (b - my) for a, b in zip(x, y)) / sum((a - mx) ** 2 for a in x)
+    sxx = sum((a - mx) ** 2 for a in x)
+    slope = sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx
+    resid = sum((b - my - slope * (a - mx)) ** 2 for a, b in zip(x, y))
+    return slope, (resid / (len(x) - 2) / sxx) ** 0.5, len(x)
 
 
 def with_keys(scene_text, integrator, loading):
@@ -50,28 +63,52 @@ def with_keys(scene_text, integrator, loading):
     return "\n".join(out) + "\n"
 
 
+def plot(path, factors, rates, base, ens):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.errorbar(factors, [rates[f][0] for f in factors], yerr=[rates[f][1] for f in factors], fmt="o-",
+                capsize=3, label="gear5, one run per Δt (± standard error of the slope)")
+    if ens:
+        rs = [r[0] for r in ens]
+        ax.plot([base] * len(rs), rs, "x", color="C3", label=f"{len(rs)} runs perturbed by 1e-15 ℓ")
+    ax.axvline(0.15, color="grey", lw=0.8, ls=":")
+    ax.set_xlabel("Δt / √(m_min / k_n)")
+    ax.set_ylabel("ratcheting rate dγ/dN")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scene", default=os.path.join(root, "validation/scenes/quickstart.toml"))
+    ap.add_argument("--sample", default=None, help="a prepared sample (default: prepared here at dt_factor 0.04)")
     ap.add_argument("--out", default=os.path.join(root, "out/accuracy_checks"))
     ap.add_argument("--sprat", default=os.path.join(root, "build/release/sprat"))
-    ap.add_argument("--factors", default="0.04,0.08,0.12,0.15,0.2")
+    ap.add_argument("--factors", default="0.05,0.1,0.15,0.2")
+    ap.add_argument("--base-factor", type=float, default=0.1, help="dt factor of the ensemble (the paper's choice)")
     ap.add_argument("--ensemble", type=int, default=5)
     ap.add_argument("--cycles", type=int, default=None)
+    ap.add_argument("--jobs", type=int, default=1, help="cases run at once (each on one thread when > 1)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     text = open(a.scene).read()
     # The scene's own dt would fight dt_factor: drop it.
     text = "\n".join(l for l in text.splitlines() if not l.strip().startswith("dt ="))
+    env = dict(os.environ, OMP_NUM_THREADS="1") if a.jobs > 1 else None
 
     def sprat(*args):
-        r = subprocess.run([a.sprat, *args], capture_output=True, text=True)
+        r = subprocess.run([a.sprat, *args], capture_output=True, text=True, env=env)
         if r.returncode != 0:
             sys.exit(f"sprat {' '.join(args)} failed ({r.returncode}):\n{r.stderr}")
         return r.stdout
 
-    prepared = os.path.join(a.out, "prepared.toml")
+    prepared = a.sample or os.path.join(a.out, "prepared.toml")
     if not os.path.exists(prepared):
         base = os.path.join(a.out, "base.toml")
         open(base, "w").write(with_keys(text, {"dt_factor": 0.04}, {}))
@@ -79,27 +116,54 @@ def main():
     cycles = ["--cycles", str(a.cycles)] if a.cycles else []
 
     def run(name, integrator, loading):
-        scene = os.path.join(a.out, name + ".toml")
-        open(scene, "w").write(with_keys(text, integrator, loading))
         d = os.path.join(a.out, name)
-        sprat("ratchet", scene, "--sample", prepared, "--out", d, "--force", "--quiet", *cycles)
+        if glob.glob(os.path.join(d, "checkpoints", "*.ckpt")):
+            sprat("ratchet", "--resume", d, "--quiet", *cycles)
+        else:
+            scene = os.path.join(a.out, name + ".toml")
+            open(scene, "w").write(with_keys(text, integrator, loading))
+            sprat("ratchet", scene, "--sample", prepared, "--out", d, "--force", "--quiet", *cycles)
         return rate(os.path.join(d, "cycles.csv"))
 
-    print("1. rate against dt (gear5), dt in units of sqrt(m_min/k_n)")
-    factors = [float(f) for f in a.factors.split(",")]
-    rates = {f: run(f"dt_{f}", {"dt_factor": f}, {}) for f in factors}
-    ref = rates[min(factors)]
+    factors = sorted(float(f) for f in a.factors.split(","))
+    cases = {("dt", f): (f"dt_{f}", {"dt_factor": f}, {}) for f in factors}
+    for k in range(1, a.ensemble + 1):
+        cases[("seed", k)] = (f"seed_{k}", {"dt_factor": a.base_factor},
+                              {"perturbation": 1e-15, "perturbation_seed": k})
+    # Longest runs (smallest dt) first, so the pool ends evenly.
+    order = sorted(cases, key=lambda c: c[1] if c[0] == "dt" else a.base_factor)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        futures = {c: pool.submit(run, *cases[c]) for c in order}
+        results = {c: f.result() for c, f in futures.items()}
+
+    rates = {f: results[("dt", f)] for f in factors}
+    ens = [results[("seed", k)] for k in range(1, a.ensemble + 1)]
+    with open(os.path.join(a.out, "accuracy.csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["case", "dt_factor", "perturbation_seed", "rate", "rate_stderr", "cycles_fitted"])
+        for f in factors:
+            w.writerow([f"dt_{f}", f, "", *rates[f]])
+        for k, r in enumerate(ens, 1):
+            w.writerow([f"seed_{k}", a.base_factor, k, *r])
+    plot(os.path.join(a.out, "accuracy.png"), factors, rates, a.base_factor, ens)
+
+    ref_f = a.base_factor if a.base_factor in rates else factors[0]
+    ref = rates[ref_f][0]
+    print(f"1. rate against dt (gear5), dt in units of sqrt(m_min/k_n); change from dt = {ref_f}")
     for f in factors:
-        print(f"   {f:6.3f}  rate {rates[f]:.6e}  change from dt = {min(factors)}: {100 * (rates[f] / ref - 1):+.2f} %")
-    print(f"2. round-off: {a.ensemble} runs, positions perturbed by 1e-15 l (dt_factor {min(factors)})")
-    ens = [run(f"seed_{k}", {"dt_factor": min(factors)}, {"perturbation": 1e-15, "perturbation_seed": k})
-           for k in range(1, a.ensemble + 1)]
-    mean = sum(ens) / len(ens)
-    sd = (sum((r - mean) ** 2 for r in ens) / (len(ens) - 1)) ** 0.5 if len(ens) > 1 else 0.0
-    for k, r in enumerate(ens, 1):
-        print(f"   seed {k}: rate {r:.6e}")
-    print(f"   unperturbed {ref:.6e}; ensemble mean {mean:.6e}, sd {sd:.3e} ({100 * sd / abs(mean):.2f} %), "
-          f"range {100 * (max(ens) - min(ens)) / abs(mean):.2f} %")
+        r, se, n = rates[f]
+        print(f"   {f:6.3f}  rate {r:.6e} ± {se:.2e} ({n} cycles fitted)  change {100 * (r / ref - 1):+.2f} %")
+    if ens:
+        rs = [r[0] for r in ens]
+        mean = sum(rs) / len(rs)
+        sd = (sum((r - mean) ** 2 for r in rs) / (len(rs) - 1)) ** 0.5 if len(rs) > 1 else 0.0
+        print(f"2. round-off: {len(rs)} runs, positions perturbed by 1e-15 l (dt_factor {a.base_factor})")
+        for k, (r, se, _) in enumerate(ens, 1):
+            print(f"   seed {k}: rate {r:.6e} ± {se:.2e}")
+        print(f"   ensemble mean {mean:.6e}, sd {sd:.3e} ({100 * sd / abs(mean):.2f} %), "
+              f"range {100 * (max(rs) - min(rs)) / abs(mean):.2f} %; mean standard error of one run's slope "
+              f"{100 * sum(r[1] for r in ens) / len(ens) / abs(mean):.2f} %")
+    print(f"wrote {os.path.join(a.out, 'accuracy.csv')} and accuracy.png")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@
 
 namespace sprat {
 
-void ContactTable::rebuild(const std::vector<ParticlePair>& candidates) {
+void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::size_t particles) {
   scratch_.clear();
   // Headroom: the two buffers swap at every rebuild, and a table whose size
   // wobbles must not reallocate each time (no allocation once warm).
@@ -18,6 +18,23 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates) {
     scratch_.push_back(e);
   }
   pairs_.swap(scratch_);
+  index_particles(particles);
+}
+
+// Counting sort of the entries by j (stable: table order within each j), and
+// the start of each i's range (the table is sorted by i). Members: no
+// allocation once warm.
+void ContactTable::index_particles(std::size_t particles) {
+  as_j_start_.assign(particles + 1, 0);
+  as_i_start_.assign(particles + 1, 0);
+  for (const PairContact& c : pairs_) ++as_j_start_[c.j + 1], ++as_i_start_[c.i + 1];
+  for (std::size_t x = 0; x < particles; ++x) {
+    as_j_start_[x + 1] += as_j_start_[x];
+    as_i_start_[x + 1] += as_i_start_[x];
+  }
+  as_j_.resize(pairs_.size());
+  fill_.assign(as_j_start_.begin(), as_j_start_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) as_j_[fill_[pairs_[k].j]++] = static_cast<std::uint32_t>(k);
 }
 
 void ContactTable::save(CheckpointWriter& out) const {
@@ -40,6 +57,7 @@ void ContactTable::restore(CheckpointReader& in, std::size_t particles) {
   }
   for (const ContactState& s : wall_)
     if (!springs_ok(s)) in.fail("its particle–wall contact table has an impossible spring count");
+  index_particles(particles);
 }
 
 }  // namespace sprat

@@ -58,7 +58,7 @@ struct PairContact {
 class ContactTable {
  public:
   // New candidate list (sorted); springs of pairs present before are kept.
-  void rebuild(const std::vector<ParticlePair>& candidates);
+  void rebuild(const std::vector<ParticlePair>& candidates, std::size_t particles);
   void resize_walls(std::size_t particles, int walls) {
     wall_.assign(particles * static_cast<std::size_t>(walls), {});
     walls_ = walls;
@@ -79,8 +79,22 @@ class ContactTable {
   std::span<const ContactState> walls() const { return wall_; }
   std::span<ContactState> walls() { return wall_; }
 
+  // The entries of particle x in table order: first those where x is j
+  // (pairs (a, x), a < x, sort before every (x, b)), then those where x is
+  // i, one contiguous range. A sum over x's entries in this order adds the
+  // same terms in the same order as one loop over the whole table does for
+  // x, so per-particle sums can run on threads and keep the serial bits.
+  std::span<const std::uint32_t> entries_as_j(std::size_t x) const {
+    return std::span(as_j_).subspan(as_j_start_[x], as_j_start_[x + 1] - as_j_start_[x]);
+  }
+  std::uint32_t first_as_i(std::size_t x) const { return as_i_start_[x]; }
+  std::uint32_t end_as_i(std::size_t x) const { return as_i_start_[x + 1]; }
+
  private:
+  void index_particles(std::size_t particles);
+
   std::vector<PairContact> pairs_, scratch_;
+  std::vector<std::uint32_t> as_j_start_, as_j_, as_i_start_, fill_;  // index_particles()
   std::vector<ContactState> wall_;
   int walls_ = 0;
 };

@@ -49,9 +49,11 @@ std::size_t Particles::add(const Spheropolygon& shape, double density) {
   return add_shape(shape, density, shape.radius());
 }
 
-void Particles::update_world_vertices() {
-  const std::size_t n = size();
-  for (std::size_t i = 0; i < n; ++i) {
+void Particles::update_world_vertices(bool threaded) {
+  const auto count = static_cast<std::ptrdiff_t>(size());
+#pragma omp parallel for schedule(static) if (threaded)
+  for (std::ptrdiff_t p = 0; p < count; ++p) {
+    const auto i = static_cast<std::size_t>(p);
     const double c = std::cos(angle[i]), s = std::sin(angle[i]);
     const Vec2 x = position[i];
     if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)

@@ -58,7 +58,7 @@ class Particles {
   }
   // Largest distance of a core vertex from the position (rotation invariant).
   double core_reach(std::size_t i) const { return core_reach_[i]; }
-  void update_world_vertices();
+  void update_world_vertices(bool threaded = false);  // threaded: OpenMP over particles
 
   // Flat views for the integrators: translation as 2N doubles, rotation as N.
   std::span<double> translation() { return {position.data()->data(), 2 * size()}; }

@@ -15,11 +15,6 @@
 namespace sprat {
 
 namespace {
-
-
-}  // namespace
-
-namespace {
 ContactSettings with_friction(ContactSettings c, double mu) {
   c.mu = mu;
   return c;
@@ -203,7 +198,7 @@ void World::predict() {
     held_wall_position_ = walls_->position;
     integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
   }
-  particles_.update_world_vertices();
+  particles_.update_world_vertices(threaded_);
 }
 
 void World::update_neighbours() {
@@ -213,7 +208,7 @@ void World::update_neighbours() {
 
 void World::rebuild_neighbours() {
   verlet_.build(particles_, candidates_);
-  contacts_.rebuild(candidates_);
+  contacts_.rebuild(candidates_, particles_.size());
 }
 
 Body World::body(std::size_t i) const {
@@ -242,6 +237,7 @@ constexpr int kPairChunk = 64;
 // starts the threads).
 constexpr std::uint64_t kProbeEvery = 256;
 constexpr int kWarmSamples = 3;
+constexpr auto kWallSlots = static_cast<std::size_t>(kWallCount);  // per particle
 }  // namespace
 
 bool World::ThreadChoice::pick() {
@@ -258,37 +254,35 @@ void World::ThreadChoice::record(bool threaded, double seconds_taken) {
 }
 
 // Pairs are independent: each is evaluated into its own slot of
-// `pair_result_` (in parallel with OpenMP), then the slots are added to the
-// particles in pair order, one thread. The sums therefore have the same
-// order, hence the same bits, whatever the thread count.
+// `pair_result_` (on threads with OpenMP when `threaded_`); sum_forces then
+// adds the slots to the particles. The order of every sum is fixed by the
+// table, so the bits do not depend on the thread count. Threads only pay on
+// tables of some size: a parallel region per step costs more than a few
+// hundred pairs of narrow phase (measured at 100 grains, ~300 pairs: 13,300
+// steps/s on one thread, 1,600 on two with the cores shared, static
+// schedule), and on a loaded machine not at all (400 grains, load 9 on 2
+// cores: 8e4–1.3e5 particle-steps/s on two threads, 7.8e5–9.6e5 on one),
+// hence the measured choice in compute_forces. Dynamic chunks: the slots make
+// the order of evaluation irrelevant to the result.
 template <class Law>
-void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
-  Particles& P = particles_;
+void World::pair_forces(const Law& law, double dt) {
+  const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
   const auto count = static_cast<std::ptrdiff_t>(pairs.size());
   pair_result_.resize(pairs.size());
-  // Threads only pay on tables of some size: a parallel region per step costs
-  // more than a few hundred pairs of narrow phase (measured at 100 grains,
-  // ~300 pairs: 13,300 steps/s on one thread, 1,600 on two with the cores
-  // shared, static schedule), and on a loaded machine not at all (400
-  // grains, load 9 on 2 cores: 8e4–1.3e5 particle-steps/s on two threads,
-  // 7.8e5–9.6e5 on one), hence the measured choice. Dynamic chunks: the
-  // slots make the order of evaluation irrelevant to the result.
-  const bool may_thread = count >= kParallelPairs && omp_get_max_threads() > 1;
-  const bool threaded = may_thread && thread_choice_.pick();
-  // Timed only while both modes are possible: no clock read otherwise.
-  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-#pragma omp parallel for schedule(dynamic, kPairChunk) if (threaded)
+#pragma omp parallel for schedule(dynamic, kPairChunk) if (threaded_)
   for (std::ptrdiff_t p = 0; p < count; ++p) {
     PairContact& c = pairs[static_cast<std::size_t>(p)];
     PairResult& r = pair_result_[static_cast<std::size_t>(p)];
-    r = PairResult{};
-    // Bounding circles apart: no narrow phase needed.
+    // Bounding circles apart: no narrow phase needed (and only the flag of
+    // the slot is read).
     const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
     if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
+      r.active = false;
       if (c.state.touching || c.state.springs) c.state.release();
       continue;
     }
+    r = PairResult{};
     const Vec2 xi = P.position[c.i], xj = P.position[c.j];
     r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
       r.force_j += f;
@@ -296,58 +290,122 @@ void World::pair_forces(const Law& law, double dt, EnergyFlows& flows) {
       r.torque_i -= cross(Vec2(point - xi), f);
     });
   }
-  if (may_thread)
-    thread_choice_.record(threaded, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  for (std::size_t p = 0; p < pairs.size(); ++p) {
-    const PairResult& r = pair_result_[p];
-    if (!r.active) continue;
-    const std::uint32_t i = pairs[p].i, j = pairs[p].j;
-    P.force[j] += r.force_j;
-    P.force[i] -= r.force_j;
-    P.torque[j] += r.torque_j;
-    P.torque[i] += r.torque_i;
-    flows.normal_work += r.flows.normal_work;
-    flows.damping += r.flows.damping;
-    flows.sliding += r.flows.sliding;
-    flows.normal_energy += r.flows.normal_energy;
-    flows.tangential_energy += r.flows.tangential_energy;
-  }
 }
 
+// Particle i against the walls, one slot per (i, w) as for pairs: the wall
+// is "j" (force_j: on the wall; torque_i: on the particle). The flags are a
+// separate array: most particles touch no wall, and their slots are not
+// touched at all.
 template <class Law>
-void World::wall_forces(const Law& law, double dt, EnergyFlows& flows) {
-  Particles& P = particles_;
+void World::wall_forces(const Law& law, double dt) {
+  const Particles& P = particles_;
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
-  for (std::size_t i = 0; i < P.size(); ++i)
+  const auto n = static_cast<std::ptrdiff_t>(P.size());
+  wall_result_.resize(P.size() * kWallSlots);
+  wall_active_.resize(P.size() * kWallSlots);
+#pragma omp parallel for schedule(dynamic, 4 * kPairChunk) if (threaded_)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
     for (int w = 0; w < kWallCount; ++w) {
-      ContactState& s = contacts_.wall(i, w);
-      if (wall[w].inward.dot(P.position[i]) - P.bounding_radius(i) >= wall[w].offset) {
+      const auto k = static_cast<std::size_t>(i);
+      const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
+      ContactState& s = contacts_.wall(k, w);
+      if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
+        wall_active_[slot] = 0;
         if (s.touching || s.springs) s.release();
         continue;
       }
-      law.interact(body(i), wall[w], s, dt, flows, [&](const Vec2& point, const Vec2& f) {
-        walls_->force[w] += Walls::along_axis(w, f);
-        P.force[i] -= f;
-        P.torque[i] -= cross(Vec2(point - P.position[i]), f);
+      PairResult& r = wall_result_[slot];
+      r = PairResult{};
+      const Vec2 xi = P.position[k];
+      r.active = law.interact(body(k), wall[w], s, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
+        r.force_j += f;
+        r.torque_i -= cross(Vec2(point - xi), f);
       });
+      wall_active_[slot] = r.active ? 1 : 0;
     }
 }
 
+// The slots into forces, torques and accelerations, one particle at a time
+// (on threads): gravity, then x's pairs in table order (ContactTable's
+// per-particle index: the order one loop over the table would add them in),
+// then its walls in wall order.
+void World::sum_forces() {
+  Particles& P = particles_;
+  const auto n = static_cast<std::ptrdiff_t>(P.size());
+  const auto inv_m = P.inverse_mass();
+  const auto inv_i = P.inverse_inertia();
+  const bool walls = walls_.has_value();
+#pragma omp parallel for schedule(static) if (threaded_)
+  for (std::ptrdiff_t x = 0; x < n; ++x) {
+    const auto k = static_cast<std::size_t>(x);
+    Vec2 f = P.mass(k) * gravity_;
+    double t = 0;
+    for (const std::uint32_t q : contacts_.entries_as_j(k)) {
+      const PairResult& r = pair_result_[q];
+      if (!r.active) continue;
+      f += r.force_j;
+      t += r.torque_j;
+    }
+    for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
+      const PairResult& r = pair_result_[q];
+      if (!r.active) continue;
+      f -= r.force_j;
+      t += r.torque_i;
+    }
+    if (walls)
+      for (std::size_t w = 0; w < kWallSlots; ++w) {
+        if (!wall_active_[k * kWallSlots + w]) continue;
+        const PairResult& r = wall_result_[k * kWallSlots + w];
+        f -= r.force_j;
+        t += r.torque_i;
+      }
+    P.force[k] = f;
+    P.torque[k] = t;
+    translation_acceleration_[2 * k] = f.x() * inv_m[k];
+    translation_acceleration_[2 * k + 1] = f.y() * inv_m[k];
+    rotation_acceleration_[k] = t * inv_i[k];
+  }
+}
+
+namespace {
+void add_flows(EnergyFlows& to, const EnergyFlows& from) {
+  to.normal_work += from.normal_work;
+  to.damping += from.damping;
+  to.sliding += from.sliding;
+  to.normal_energy += from.normal_energy;
+  to.tangential_energy += from.tangential_energy;
+}
+}  // namespace
+
 // dt: the time step the springs and the energy accumulators advance by (0 for
-// the initial evaluation).
+// the initial evaluation). Pairs, walls and the per-particle sums run on
+// threads when two measure faster than one (ThreadChoice); the energy flows
+// and the wall forces are summed afterwards on one thread, in table order.
 void World::compute_forces(double dt) {
   PhaseTimer timer(times_.forces);
-  Particles& P = particles_;
-  const std::size_t n = P.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    P.force[i] = P.mass(i) * gravity_;
-    P.torque[i] = 0;
-  }
-  if (walls_) walls_->force.fill(0.0);
+  const bool may_thread =
+      static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
+  threaded_ = may_thread && thread_choice_.pick();
+  // Timed only while both modes are possible: no clock read otherwise.
+  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
+  if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
+  sum_forces();
+  if (may_thread)
+    thread_choice_.record(threaded_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+
   EnergyFlows flows;
-  std::visit([&](const auto& law) { pair_forces(law, dt, flows); }, law_);
+  for (const PairResult& r : pair_result_)
+    if (r.active) add_flows(flows, r.flows);
   if (walls_) {
-    std::visit([&](const auto& law) { wall_forces(law, dt, flows); }, wall_law_);
+    walls_->force.fill(0.0);
+    for (std::size_t k = 0; k < wall_result_.size(); ++k) {
+      if (!wall_active_[k]) continue;
+      const PairResult& r = wall_result_[k];
+      const int w = static_cast<int>(k % kWallSlots);
+      walls_->force[w] += Walls::along_axis(w, r.force_j);
+      add_flows(flows, r.flows);
+    }
     walls_->finish_forces();
     for (int w = 0; w < kWallCount; ++w) {
       if (walls_->fixed[w]) continue;
@@ -360,13 +418,6 @@ void World::compute_forces(double dt) {
   ledger_.damping += flows.damping;
   ledger_.sliding += flows.sliding;
   ledger_.last = flows;
-  const auto inv_m = P.inverse_mass();
-  const auto inv_i = P.inverse_inertia();
-  for (std::size_t i = 0; i < n; ++i) {
-    translation_acceleration_[2 * i] = P.force[i].x() * inv_m[i];
-    translation_acceleration_[2 * i + 1] = P.force[i].y() * inv_m[i];
-    rotation_acceleration_[i] = P.torque[i] * inv_i[i];
-  }
 }
 
 void World::correct() {

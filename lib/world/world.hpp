@@ -144,9 +144,10 @@ class World {
   bool restart_history();
   void correct();
   template <class Law>
-  void pair_forces(const Law& law, double dt, EnergyFlows& flows);
+  void pair_forces(const Law& law, double dt);
   template <class Law>
-  void wall_forces(const Law& law, double dt, EnergyFlows& flows);
+  void wall_forces(const Law& law, double dt);
+  void sum_forces();
   Body body(std::size_t i) const;
   WallBody wall_body(int w) const;
 
@@ -162,9 +163,11 @@ class World {
     Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
     double torque_i = 0, torque_j = 0;
     EnergyFlows flows;
-    bool active = false;  // touched (otherwise all of it is zero)
+    bool active = false;  // touched (otherwise the rest is stale and not read)
   };
   std::vector<PairResult> pair_result_;
+  std::vector<PairResult> wall_result_;  // per (particle, wall): the wall is j
+  std::vector<std::uint8_t> wall_active_;  // per (particle, wall): its slot is valid this step
   // Whether the pair loop runs on threads, chosen by measuring both ways (the
   // slots make the result independent of the choice): on a shared machine a
   // thread that waits for a core holds up every step, and one thread wins.
@@ -178,6 +181,7 @@ class World {
     void record(bool threaded, double seconds_taken);
   };
   ThreadChoice thread_choice_;
+  bool threaded_ = false;  // this step's choice (the next predict's vertex update follows it)
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
   std::array<double, 4> held_wall_position_{};
