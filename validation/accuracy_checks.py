@@ -13,7 +13,9 @@
 
 The rate is the least-squares slope of gamma_N over the second half of the
 cycles (as `sprat compare`), given with its standard error (from the
-scatter about the line). Every case is an ordinary `sprat ratchet` run in
+scatter about the line); beside it the mean rate since the first cycle,
+(gamma_N(N) - gamma_N(1)) / (N - 1), less noisy on short runs but weighted
+towards the transient. Every case is an ordinary `sprat ratchet` run in
 DIR/<case>; a case whose folder has checkpoints is resumed (and extended
 when --cycles grew), so an interrupted or too short set of runs continues
 where it stopped. Writes DIR/accuracy.csv and DIR/accuracy.png.
@@ -30,7 +32,8 @@ import sys
 
 
 def rate(cycles_csv):
-    """Slope of gamma_N over the second half of the cycles, its standard error, the cycles fitted."""
+    """Slope of gamma_N over the second half of the cycles, its standard error, the cycles fitted, and the mean
+    rate since the first cycle, (gamma_N(last) - gamma_N(1)) / (last - 1)."""
     rows = list(csv.DictReader(open(cycles_csv)))
     n = [float(r["N"]) for r in rows]
     g = [float(r["gamma_N"]) for r in rows]
@@ -42,7 +45,7 @@ def rate(cycles_csv):
     sxx = sum((a - mx) ** 2 for a in x)
     slope = sum((a - mx) * (b - my) for a, b in zip(x, y)) / sxx
     resid = sum((b - my - slope * (a - mx)) ** 2 for a, b in zip(x, y))
-    return slope, (resid / (len(x) - 2) / sxx) ** 0.5, len(x)
+    return slope, (resid / (len(x) - 2) / sxx) ** 0.5, len(x), (g[-1] - g[0]) / (n[-1] - n[0])
 
 
 def with_keys(scene_text, integrator, loading):
@@ -72,9 +75,13 @@ def plot(path, factors, rates, base, ens):
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.errorbar(factors, [rates[f][0] for f in factors], yerr=[rates[f][1] for f in factors], fmt="o-",
                 capsize=3, label="gear5, one run per Δt (± standard error of the slope)")
+    ax.plot(factors, [rates[f][3] for f in factors], "s--", mfc="none", color="C0", alpha=0.6,
+            label="mean rate since cycle 1")
     if ens:
         rs = [r[0] for r in ens]
         ax.plot([base] * len(rs), rs, "x", color="C3", label=f"{len(rs)} runs perturbed by 1e-15 ℓ")
+        ax.plot([base] * len(rs), [r[3] for r in ens], "+", color="C3", alpha=0.6,
+                label="the same, mean rate since cycle 1")
     ax.axvline(0.15, color="grey", lw=0.8, ls=":")
     ax.set_xlabel("Δt / √(m_min / k_n)")
     ax.set_ylabel("ratcheting rate dγ/dN")
@@ -140,7 +147,8 @@ def main():
     ens = [results[("seed", k)] for k in range(1, a.ensemble + 1)]
     with open(os.path.join(a.out, "accuracy.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["case", "dt_factor", "perturbation_seed", "rate", "rate_stderr", "cycles_fitted"])
+        w.writerow(["case", "dt_factor", "perturbation_seed", "rate", "rate_stderr", "cycles_fitted",
+                    "mean_rate_since_cycle_1"])
         for f in factors:
             w.writerow([f"dt_{f}", f, "", *rates[f]])
         for k, r in enumerate(ens, 1):
@@ -148,21 +156,26 @@ def main():
     plot(os.path.join(a.out, "accuracy.png"), factors, rates, a.base_factor, ens)
 
     ref_f = a.base_factor if a.base_factor in rates else factors[0]
-    ref = rates[ref_f][0]
+    ref, ref_mean = rates[ref_f][0], rates[ref_f][3]
     print(f"1. rate against dt (gear5), dt in units of sqrt(m_min/k_n); change from dt = {ref_f}")
     for f in factors:
-        r, se, n = rates[f]
-        print(f"   {f:6.3f}  rate {r:.6e} ± {se:.2e} ({n} cycles fitted)  change {100 * (r / ref - 1):+.2f} %")
+        r, se, n, m = rates[f]
+        print(f"   {f:6.3f}  rate {r:.6e} ± {se:.2e} ({n} cycles fitted), change {100 * (r / ref - 1):+.2f} %;"
+              f"  mean rate since cycle 1 {m:.6e}, change {100 * (m / ref_mean - 1):+.2f} %")
+
+    def spread(values):
+        mean = sum(values) / len(values)
+        sd = (sum((v - mean) ** 2 for v in values) / (len(values) - 1)) ** 0.5 if len(values) > 1 else 0.0
+        return (f"mean {mean:.6e}, sd {sd:.3e} ({100 * sd / abs(mean):.2f} %), "
+                f"range {100 * (max(values) - min(values)) / abs(mean):.2f} %")
+
     if ens:
-        rs = [r[0] for r in ens]
-        mean = sum(rs) / len(rs)
-        sd = (sum((r - mean) ** 2 for r in rs) / (len(rs) - 1)) ** 0.5 if len(rs) > 1 else 0.0
-        print(f"2. round-off: {len(rs)} runs, positions perturbed by 1e-15 l (dt_factor {a.base_factor})")
-        for k, (r, se, _) in enumerate(ens, 1):
-            print(f"   seed {k}: rate {r:.6e} ± {se:.2e}")
-        print(f"   ensemble mean {mean:.6e}, sd {sd:.3e} ({100 * sd / abs(mean):.2f} %), "
-              f"range {100 * (max(rs) - min(rs)) / abs(mean):.2f} %; mean standard error of one run's slope "
-              f"{100 * sum(r[1] for r in ens) / len(ens) / abs(mean):.2f} %")
+        print(f"2. round-off: {len(ens)} runs, positions perturbed by 1e-15 l (dt_factor {a.base_factor})")
+        for k, (r, se, _, m) in enumerate(ens, 1):
+            print(f"   seed {k}: rate {r:.6e} ± {se:.2e}; mean rate since cycle 1 {m:.6e}")
+        print(f"   rate: {spread([r[0] for r in ens])}; a run's standard error "
+              f"{100 * sum(r[1] for r in ens) / len(ens) / abs(sum(r[0] for r in ens) / len(ens)):.2f} % of the mean")
+        print(f"   mean rate since cycle 1: {spread([r[3] for r in ens])}")
     print(f"wrote {os.path.join(a.out, 'accuracy.csv')} and accuracy.png")
 
 
