@@ -294,26 +294,32 @@ void World::pair_forces(const Law& law, double dt) {
 
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall
 // is "j" (force_j: on the wall; torque_i: on the particle). The flags are a
-// separate array: most particles touch no wall, and their slots are not
-// touched at all.
+// separate array: most particles touch no wall, and neither their slots nor
+// their contact states (392 B each, 4 per particle: at 25,600 grains, reading
+// them all was 8 % of a step) are read. A flag also says whether the state may
+// hold anything: 0 only after the state was released or found no point.
+// Unknown states (a new table, a restored checkpoint) start at 1.
 template <class Law>
 void World::wall_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
   const auto n = static_cast<std::ptrdiff_t>(P.size());
   wall_result_.resize(P.size() * kWallSlots);
-  wall_active_.resize(P.size() * kWallSlots);
+  wall_active_.resize(P.size() * kWallSlots, 1);
 #pragma omp parallel for schedule(dynamic, 4 * kPairChunk) if (threaded_)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     for (int w = 0; w < kWallCount; ++w) {
       const auto k = static_cast<std::size_t>(i);
       const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-      ContactState& s = contacts_.wall(k, w);
       if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
-        wall_active_[slot] = 0;
-        if (s.touching || s.springs) s.release();
+        if (wall_active_[slot]) {
+          ContactState& s = contacts_.wall(k, w);
+          if (s.touching || s.springs) s.release();
+          wall_active_[slot] = 0;
+        }
         continue;
       }
+      ContactState& s = contacts_.wall(k, w);
       PairResult& r = wall_result_[slot];
       r = PairResult{};
       const Vec2 xi = P.position[k];

@@ -167,7 +167,10 @@ class World {
   };
   std::vector<PairResult> pair_result_;
   std::vector<PairResult> wall_result_;  // per (particle, wall): the wall is j
-  std::vector<std::uint8_t> wall_active_;  // per (particle, wall): its slot is valid this step
+  // Per (particle, wall): its slot is valid this step; 0 also means its
+  // contact state is empty (see wall_forces).
+  std::vector<std::uint8_t> wall_active_;
+  void forget_wall_activity() { wall_active_.assign(wall_active_.size(), 1); }
   // Whether the pair loop runs on threads, chosen by measuring both ways (the
   // slots make the result independent of the choice): on a shared machine a
   // thread that waits for a core holds up every step, and one thread wins.

@@ -46,6 +46,7 @@ void World::restore(CheckpointReader& in) {
   in.get_exact(std::span(translation_acceleration_), "translational accelerations");
   in.get_exact(std::span(rotation_acceleration_), "angular accelerations");
   contacts_.restore(in, particles_.size());
+  forget_wall_activity();
   if (events_.enabled) {
     in.section("EVNT");
     in.get(events_.bridging);
