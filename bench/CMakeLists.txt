@@ -3,3 +3,6 @@ find_package(benchmark REQUIRED)
 # Google Benchmark micro-benchmarks of the narrow-phase kernels.
 add_executable(bench_clipping bench_clipping.cpp)
 target_link_libraries(bench_clipping PRIVATE sprat_lib benchmark::benchmark sprat_warnings)
+# What each optional part of the contact law (friction, damping) costs.
+add_executable(bench_features bench_features.cpp)
+target_link_libraries(bench_features PRIVATE sprat_lib benchmark::benchmark OpenMP::OpenMP_CXX sprat_warnings)

@@ -1,0 +1,64 @@
+// What each optional part of the contact law costs (issue 7: a scene never
+// pays for a part it does not use). World::step on the 1,600-grain packing of
+// `sprat bench speed` (law A and law B, one thread, walls held, verlet) with
+// Cundall–Strack friction (Table 1's k_t/k_n and μ) and viscous damping,
+// against the same packing with one of them off. Both are compile-time parts
+// of the contact law (contact_models/registry.hpp: μ = 0 or k_t = 0,
+// γ_n = γ_t = 0 select the law without them; tests/test_zero_strength.cpp
+// shows that this is exact). Not here: gravity, which is not a part (one
+// multiply-add per particle, the same work as a branch on it; switching it on
+// in this packing changes the packing, not the cost), and walls (absent from
+// the step when disabled, but a packing held by walls cannot be timed
+// without them: it flies apart).
+//
+//   build/bench/bench_features [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "bench/speed.hpp"
+
+namespace {
+
+sprat::Scene packing(const std::string& law) {
+  sprat::SpeedSettings s;
+  const char* tmp = std::getenv("TMPDIR");
+  s.cache_dir = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
+  return sprat::speed_packing(s, law, 1600);
+}
+
+enum class Off { nothing, friction, damping };
+
+void BM_Step(benchmark::State& state, const std::string& law, Off off) {
+  omp_set_num_threads(1);
+  static const sprat::Scene a = packing("overlap_area"), b = packing("spheropolygon");
+  sprat::Scene s = law == "overlap_area" ? a : b;
+  s.integrator.scheme = "verlet";
+  s.contact.tangential = "cundall_strack";
+  s.contact.k_t = 0.33 * s.contact.k_n;  // Table 1: 0.528e8 / 1.6e8
+  s.contact.mu = 0.25;
+  if (off == Off::friction) s.contact.tangential = "none";
+  if (off == Off::damping) s.contact.gamma_n = s.contact.gamma_t = 0;
+  sprat::World w = sprat::World::from_scene(s);
+  w.walls().hold_all(true);
+  w.initialise();
+  for (int k = 0; k < 50; ++k) w.step();
+  for (auto _ : state) w.step();
+  int touching = 0;
+  for (const sprat::PairContact& c : w.contacts().pairs()) touching += c.state.touching;
+  state.counters["touching_pairs"] = touching;
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(w.particles().size()));
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_Step, lawA_all, std::string("overlap_area"), Off::nothing);
+BENCHMARK_CAPTURE(BM_Step, lawA_no_friction, std::string("overlap_area"), Off::friction);
+BENCHMARK_CAPTURE(BM_Step, lawA_no_damping, std::string("overlap_area"), Off::damping);
+BENCHMARK_CAPTURE(BM_Step, lawB_all, std::string("spheropolygon"), Off::nothing);
+BENCHMARK_CAPTURE(BM_Step, lawB_no_friction, std::string("spheropolygon"), Off::friction);
+BENCHMARK_CAPTURE(BM_Step, lawB_no_damping, std::string("spheropolygon"), Off::damping);
+
+BENCHMARK_MAIN();
