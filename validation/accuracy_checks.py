@@ -139,9 +139,14 @@ def main():
                               {"perturbation": 1e-15, "perturbation_seed": k})
     # Longest runs (smallest dt) first, so the pool ends evenly.
     order = sorted(cases, key=lambda c: c[1] if c[0] == "dt" else a.base_factor)
+    print(f"{len(order)} cases in {a.out}, {a.jobs} at a time (each resumable: rerun the same command)", flush=True)
+    results = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        futures = {c: pool.submit(run, *cases[c]) for c in order}
-        results = {c: f.result() for c, f in futures.items()}
+        futures = {pool.submit(run, *cases[c]): c for c in order}
+        for f in concurrent.futures.as_completed(futures):
+            c = futures[f]
+            results[c] = f.result()
+            print(f"  {cases[c][0]} done ({len(results)} of {len(order)}): rate {results[c][0]:.4e}", flush=True)
 
     rates = {f: results[("dt", f)] for f in factors}
     ens = [results[("seed", k)] for k in range(1, a.ensemble + 1)]
