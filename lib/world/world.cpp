@@ -254,7 +254,8 @@ void World::ThreadChoice::record(bool threaded, double seconds_taken) {
 }
 
 // Pairs are independent: each is evaluated into its own slot of
-// `pair_result_` (on threads with OpenMP when `threaded_`); sum_forces then
+// `pair_result_` (shared out among the threads of compute_forces' parallel
+// region: an orphaned `omp for`, as in wall_forces and sum_forces); sum_forces then
 // adds the slots to the particles. The order of every sum is fixed by the
 // table, so the bits do not depend on the thread count. Threads only pay on
 // tables of some size: a parallel region per step costs more than a few
@@ -269,8 +270,7 @@ void World::pair_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
   const auto count = static_cast<std::ptrdiff_t>(pairs.size());
-  pair_result_.resize(pairs.size());
-#pragma omp parallel for schedule(dynamic, kPairChunk) if (threaded_)
+#pragma omp for schedule(dynamic, kPairChunk)
   for (std::ptrdiff_t p = 0; p < count; ++p) {
     PairContact& c = pairs[static_cast<std::size_t>(p)];
     PairResult& r = pair_result_[static_cast<std::size_t>(p)];
@@ -304,9 +304,7 @@ void World::wall_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
   const auto n = static_cast<std::ptrdiff_t>(P.size());
-  wall_result_.resize(P.size() * kWallSlots);
-  wall_active_.resize(P.size() * kWallSlots, 1);
-#pragma omp parallel for schedule(dynamic, 4 * kPairChunk) if (threaded_)
+#pragma omp for schedule(dynamic, 4 * kPairChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     for (int w = 0; w < kWallCount; ++w) {
       const auto k = static_cast<std::size_t>(i);
@@ -341,7 +339,7 @@ void World::sum_forces() {
   const auto inv_m = P.inverse_mass();
   const auto inv_i = P.inverse_inertia();
   const bool walls = walls_.has_value();
-#pragma omp parallel for schedule(static) if (threaded_)
+#pragma omp for schedule(static)
   for (std::ptrdiff_t x = 0; x < n; ++x) {
     const auto k = static_cast<std::size_t>(x);
     Vec2 f = P.mass(k) * gravity_;
@@ -394,9 +392,20 @@ void World::compute_forces(double dt) {
   threaded_ = may_thread && thread_choice_.pick();
   // Timed only while both modes are possible: no clock read otherwise.
   const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-  std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
-  if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
-  sum_forces();
+  pair_result_.resize(contacts_.pairs().size());
+  if (walls_) {
+    wall_result_.resize(particles_.size() * kWallSlots);
+    wall_active_.resize(particles_.size() * kWallSlots, 1);
+  }
+  // One parallel region: the three loops share out their iterations inside
+  // it (orphaned `omp for`, each ending on a barrier), one thread when not
+  // threaded.
+#pragma omp parallel if (threaded_)
+  {
+    std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
+    if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
+    sum_forces();
+  }
   if (may_thread)
     thread_choice_.record(threaded_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 
