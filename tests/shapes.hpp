@@ -4,8 +4,10 @@
 #include <numbers>
 #include <vector>
 
+#include "contact_models/contact.hpp"
 #include "geometry/vec.hpp"
 #include "io/scene.hpp"
+#include "world/world.hpp"
 
 namespace sprat::test {
 
@@ -61,6 +63,32 @@ inline Scene bare_scene(const std::string& law, const std::string& scheme, doubl
   s.integrator.scheme = scheme;
   s.integrator.dt = dt;
   return s;
+}
+
+// Two law-B disks of radius r (points swept by r) closing head on at 1 m/s,
+// their surfaces `gap` apart, added to `s`, with the normal damping γ_n at
+// ratio zeta of the spring–dashpot (k_n, the pair's effective mass), and that
+// model's analytic contact duration t_c = π / √(ω0² − γ_n²/4) and restitution
+// e = exp(−γ_n t_c / 2).
+struct DampedDisks {
+  Scene scene;
+  double duration = 0, restitution = 0;
+};
+inline DampedDisks damped_disks(Scene s, double r, double gap, double zeta) {
+  ParticleSpec a, b;
+  a.vertices = {{0.0, 0.0}};
+  a.radius = r;
+  a.velocity = {0.5, 0.0};
+  b.vertices = {{2 * r + gap, 0.0}};
+  b.radius = r;
+  b.velocity = {-0.5, 0.0};
+  s.particles = {a, b};
+  const double m = World::from_scene(s).particles().mass(0);
+  const double omega0 = std::sqrt(s.contact.k_n / effective_mass(m, m));
+  s.contact.gamma_n = 2 * zeta * omega0;
+  const double gamma = s.contact.gamma_n;
+  const double tc = std::numbers::pi / std::sqrt(omega0 * omega0 - gamma * gamma / 4);
+  return {s, tc, std::exp(-gamma * tc / 2)};
 }
 
 }  // namespace sprat::test

@@ -235,21 +235,9 @@ double zero_crossing(const double (&t)[3], const double (&g)[3]) {
 TEST_P(LawBDisks, DurationAndRestitutionMatchTheSpringDashpot) {
   const double zeta = GetParam();
   const double r = 0.005, dt = 1e-9;
-  Scene s = bare_scene("spheropolygon", "gear5", dt);
-  ParticleSpec a, b;
-  a.vertices = {{0.0, 0.0}};
-  a.radius = r;
-  a.velocity = {0.5, 0.0};
-  b.vertices = {{2 * r + 1.03e-5, 0.0}};
-  b.radius = r;
-  b.velocity = {-0.5, 0.0};
-  s.particles = {a, b};
-  const double m = World::from_scene(s).particles().mass(0);
-  const double omega0 = std::sqrt(kN / effective_mass(m, m));
-  s.contact.gamma_n = 2 * zeta * omega0;
-  const double gamma = s.contact.gamma_n;
-  const double tc = kPi / std::sqrt(omega0 * omega0 - gamma * gamma / 4);
-  const double e_expected = std::exp(-gamma * tc / 2);
+  const test::DampedDisks disks = test::damped_disks(bare_scene("spheropolygon", "gear5", dt), r, 1.03e-5, zeta);
+  const Scene& s = disks.scene;
+  const double gamma = s.contact.gamma_n, tc = disks.duration, e_expected = disks.restitution;
 
   World w = World::from_scene(s);
   Particles& P = w.particles();

@@ -157,22 +157,11 @@ TEST_P(EventRestartDamped, RestitutionMatchesTheSpringDashpot) {
   const std::string scheme = GetParam();
   const double r = 0.005, dt = 5e-8;
   for (const double zeta : {0.05, 0.5}) {
-    Scene s = test::bare_scene("spheropolygon", scheme, dt, kN);
-    s.integrator.event_restart = true;
-    ParticleSpec a, b;
-    a.vertices = {{0.0, 0.0}};
-    a.radius = r;
-    a.velocity = {0.5, 0.0};
-    b.vertices = {{2 * r + 1.03e-5 + 0.37 * dt, 0.0}};
-    b.radius = r;
-    b.velocity = {-0.5, 0.0};
-    s.particles = {a, b};
-    const double m = World::from_scene(s).particles().mass(0);
-    const double omega0 = std::sqrt(kN / effective_mass(m, m));
-    s.contact.gamma_n = 2 * zeta * omega0;
-    const double tc = kPi / std::sqrt(omega0 * omega0 - s.contact.gamma_n * s.contact.gamma_n / 4);
-    const double e_expected = std::exp(-s.contact.gamma_n * tc / 2);
-    World w = World::from_scene(s);
+    Scene bare = test::bare_scene("spheropolygon", scheme, dt, kN);
+    bare.integrator.event_restart = true;
+    const test::DampedDisks disks = test::damped_disks(bare, r, 1.03e-5 + 0.37 * dt, zeta);
+    const double e_expected = disks.restitution;
+    World w = World::from_scene(disks.scene);
     const CollisionReport c = run_collision(w, 0.01);
     ASSERT_TRUE(c.touched && c.separated);
     std::printf("law B disks, %s, event_restart, ζ = %.2f, dt = %.0e: e %.12f (analytic %.12f, rel. error %+.2e)\n",
