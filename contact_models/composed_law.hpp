@@ -40,9 +40,12 @@ class ComposedLaw {
   // pair present in both steps always keeps its own spring, whatever the
   // emission order. At most kMaxDeferred points per pair and step are held
   // back; further ones start new springs at once.
-  template <class Other, class Apply>
-  bool interact(const Body& i, const Other& j, ContactState& state, double dt, EnergyFlows& flows,
-                Apply&& apply) const {
+  //
+  // `near...`: for a normal part with feature lists (kFeatureLists), the
+  // pair's list (neighbours/feature_lists.hpp); the points are the same.
+  template <class Other, class Apply, class... Near>
+  bool interact(const Body& i, const Other& j, ContactState& state, double dt, EnergyFlows& flows, Apply&& apply,
+                Near... near) const {
     unsigned seen = 0;  // springs found again this step (bit k: state.spring[k])
     state.fn = state.ft = state.overlap = 0;
     state.points = 0;
@@ -52,7 +55,7 @@ class ComposedLaw {
                                         std::array<ContactPoint, kMaxDeferred>, std::array<ContactPoint, 0>> deferred;
     [[maybe_unused]] int held = 0;
     const double m_eff = Damping::kActive ? effective_mass(i.mass, j.mass) : 0.0;  // once per pair, not per point
-    normal_.points(i, j, [&](const ContactPoint& g) {
+    normal_.points(i, j, near..., [&](const ContactPoint& g) {
       if constexpr (Tangential::kHasHistory) {
         Spring* s = find_spring(state, g.feature, seen);
         if constexpr (kContinues) {
@@ -158,6 +161,8 @@ class ComposedLaw {
   }
 
   const Normal& normal() const { return normal_; }
+  // Whether the normal part reads feature-level neighbour lists.
+  static constexpr bool kFeatureLists = requires { requires Normal::kFeatureLists; };
   const Tangential& tangential() const { return tangential_; }
 
  private:

@@ -39,6 +39,7 @@ target_compile_definitions(test_experiment PRIVATE SPRAT_BINARY="$<TARGET_FILE:s
 sprat_test(test_cvode)
 sprat_test(test_threads)
 sprat_test(test_zero_strength)
+sprat_test(test_feature_lists)
 sprat_test(test_allocation)
 sprat_test(test_bench_speed)
 target_link_libraries(test_threads PRIVATE OpenMP::OpenMP_CXX)

@@ -149,6 +149,58 @@ class SpheropolygonNormal {
     }
   }
 
+  // Feature-level neighbour lists (neighbours/feature_lists.hpp). An item
+  // names one vertex–edge pair of a body pair: bit 15 set when the vertex
+  // belongs to j (the edge to i), bits 8–14 the vertex, bits 0–7 the edge.
+  static constexpr bool kFeatureLists = true;
+  using NearItem = std::uint16_t;
+  static constexpr NearItem near_item(bool vertex_of_j, std::size_t vertex, std::size_t edge) {
+    return static_cast<NearItem>((vertex_of_j ? 1u << 15 : 0u) | (static_cast<unsigned>(vertex & 0x7F) << 8) |
+                                 static_cast<unsigned>(edge & 0xFF));
+  }
+
+  // Every vertex–edge pair of i and j closer than r_i + r_j + margin, in the
+  // order points() visits them (vertices of i against edges of j, then the
+  // other way; vertex, then edge ascending): add(item) for each. Disk–disk
+  // pairs have none (points(i, j, near, emit) does not read the list for them).
+  template <class Add>
+  void near_features(const Body& i, const Body& j, double margin, Add&& add) const {
+    if (i.vertices.size() == 1 && j.vertices.size() == 1) return;
+    const double reach = i.radius + j.radius + margin;
+    near_vertices_edges(i, j, false, reach, add);
+    near_vertices_edges(j, i, true, reach, add);
+  }
+
+  // points(i, j, emit) restricted to the vertex–edge pairs of `near`, a list
+  // from near_features() with a margin of at least what the pair's distances
+  // have shrunk by since. Each item passes the scan's own tests (cull circle,
+  // line, segment distance) in the scan's order, so the points, their order
+  // and their bits are those of the full scan.
+  template <class Emit>
+  void points(const Body& i, const Body& j, std::span<const NearItem> near, Emit&& emit) const {
+    const std::size_t ni = i.vertices.size(), nj = j.vertices.size();
+    if ((ni == 1 && nj == 1) || i.edges.size() < edge_count(ni) || j.edges.size() < edge_count(nj) ||
+        i.core_reach < 0 || j.core_reach < 0) {
+      points(i, j, emit);  // disk–disk, or bodies without the cached frames
+      return;
+    }
+    const double reach = i.radius + j.radius;
+    for (const NearItem item : near) {
+      const bool vertex_of_j = (item >> 15) != 0;
+      const Body& a = vertex_of_j ? j : i;
+      const Body& b = vertex_of_j ? i : j;
+      const std::size_t k = (item >> 8) & 0x7F, e = item & 0xFF;
+      const double cull = b.core_reach + reach;
+      const Vec2 v = a.vertices[k];
+      if (!((v - b.position).squaredNorm() < cull * cull)) continue;
+      const EdgeFrame& f = b.edges[e];
+      const Vec2 w = v - b.vertices[e];
+      const double s = f.tangent.y() * w.x() - f.tangent.x() * w.y();
+      if (!(std::abs(s) < reach)) continue;
+      try_vertex_edge(a, b, k, e, b.edges.size(), f, vertex_of_j, reach, emit);
+    }
+  }
+
   double k_n() const { return s_.k_n; }
 
   // ContactPoint::branch of a vertex–edge pair: the distance to the segment
@@ -181,7 +233,7 @@ class SpheropolygonNormal {
   template <class Emit>
   void scan(const Body& a, const Body& b, std::span<const EdgeFrame> frame, double core, bool vertex_of_j,
             double reach, Emit& emit) const {
-    const std::size_t na = a.vertices.size(), nb = b.vertices.size();
+    const std::size_t na = a.vertices.size();
     const std::size_t edges = frame.size();
     const double cull = core + reach, cull2 = cull * cull;
     const Vec2* corner = b.vertices.data();
@@ -204,12 +256,42 @@ class SpheropolygonNormal {
       while (near) {
         const auto e = static_cast<std::size_t>(std::countr_zero(near));
         near &= near - 1;
-        ContactPoint g;
-        if (vertex_edge(v, a.radius, corner[e], corner[e + 1 == nb ? 0 : e + 1], f[e], b.radius, reach, !vertex_of_j,
-                        g)) {
-          g.feature = feature(vertex_of_j, k, e, edges);
-          emit(g);
-        }
+        try_vertex_edge(a, b, k, e, edges, f[e], vertex_of_j, reach, emit);
+      }
+    }
+  }
+
+  // Vertex k of a against edge e of b (frame f, of b's `edges`), the line
+  // test passed: emits the point if the segment is within reach.
+  template <class Emit>
+  void try_vertex_edge(const Body& a, const Body& b, std::size_t k, std::size_t e, std::size_t edges,
+                       const EdgeFrame& f, bool vertex_of_j, double reach, Emit& emit) const {
+    const std::size_t nb = b.vertices.size();
+    ContactPoint g;
+    if (vertex_edge(a.vertices[k], a.radius, b.vertices[e], b.vertices[e + 1 == nb ? 0 : e + 1], f, b.radius, reach,
+                    !vertex_of_j, g)) {
+      g.feature = feature(vertex_of_j, k, e, edges);
+      emit(g);
+    }
+  }
+
+  // near_features() for the vertices of `a` against the edges of `b`, by
+  // the segment distance (the clamped projection), culled by b's core reach.
+  template <class Add>
+  static void near_vertices_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Add& add) {
+    const std::size_t nb = b.vertices.size(), edges = edge_count(nb);
+    if (edges == 0) return;
+    double core = 0;
+    for (const Vec2& x : b.vertices) core = std::max(core, (x - b.position).norm());
+    const double cull = core + reach;
+    for (std::size_t k = 0; k < a.vertices.size(); ++k) {
+      const Vec2 v = a.vertices[k];
+      if (!((v - b.position).squaredNorm() < cull * cull)) continue;
+      for (std::size_t e = 0; e < edges; ++e) {
+        const Vec2 p = b.vertices[e], q = b.vertices[e + 1 == nb ? 0 : e + 1];
+        const Vec2 d = q - p, w = v - p;
+        const double t = std::clamp(w.dot(d) / std::max(d.squaredNorm(), std::numeric_limits<double>::min()), 0.0, 1.0);
+        if ((w - t * d).squaredNorm() < reach * reach) add(near_item(vertex_of_j, k, e));
       }
     }
   }

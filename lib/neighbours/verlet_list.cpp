@@ -5,12 +5,34 @@
 
 namespace sprat {
 
-bool VerletList::needs_rebuild(const Particles& p) const {
+bool VerletList::needs_rebuild(const Particles& p) {
+  ++checks_;
   if (reference_.size() != p.size()) return true;
   const double limit2 = 0.25 * skin_ * skin_;
+  if (settings_.bound_rotation) {
+    // A core point at distance ≤ core reach from the centroid moves by at
+    // most |Δx| + reach |Δθ| (the chord of a turn is shorter than its arc).
+    const double limit = 0.5 * skin_;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double moved =
+          (p.position[i] - reference_[i]).norm() + p.core_reach(i) * std::abs(p.angle[i] - reference_angle_[i]);
+      if (!(moved <= limit)) return moved_ = true;
+    }
+    return false;
+  }
   for (std::size_t i = 0; i < p.size(); ++i)
-    if ((p.position[i] - reference_[i]).squaredNorm() > limit2) return true;
+    if ((p.position[i] - reference_[i]).squaredNorm() > limit2) return moved_ = true;
   return false;
+}
+
+// After `checks_` evaluations some point had moved half the skin: the
+// fastest moves about skin / (2 checks_) per step, and a list meant to last
+// target_steps needs skin_factor × target_steps / checks_. Half way there
+// (geometric mean) so one burst does not swing the skin.
+void VerletList::adapt_skin() {
+  if (!settings_.adapt || !moved_ || checks_ == 0) return;
+  const double wanted = factor_ * settings_.target_steps / static_cast<double>(checks_);
+  factor_ = std::clamp(std::sqrt(factor_ * wanted), settings_.min_skin_factor, settings_.skin_factor);
 }
 
 // Cell list: square cells of side ≥ 2 R_max + skin, so every candidate of a
@@ -20,8 +42,12 @@ bool VerletList::needs_rebuild(const Particles& p) const {
 void VerletList::build(const Particles& p, std::vector<ParticlePair>& pairs) {
   const std::size_t n = p.size();
   pairs.clear();
-  skin_ = settings_.skin_factor * p.max_bounding_radius();
+  adapt_skin();
+  checks_ = 0;
+  moved_ = false;
+  skin_ = factor_ * p.max_bounding_radius();
   reference_.assign(p.position.begin(), p.position.end());
+  if (settings_.bound_rotation) reference_angle_.assign(p.angle.begin(), p.angle.end());
   ++builds_;
   if (n < 2) return;
 

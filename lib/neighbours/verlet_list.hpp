@@ -3,7 +3,8 @@
 // within a skin of each other, built with a cell list and rebuilt only when
 // some particle has moved more than half the skin since the last build.
 // Bounding circles are centred on the centroid, so rotation never invalidates
-// the list.
+// the list; feature lists (feature_lists.hpp) need every vertex within half
+// the skin, which `bound_rotation` adds to the rebuild test.
 #include <cstdint>
 #include <vector>
 
@@ -20,26 +21,50 @@ struct ParticlePair {
 };
 
 struct VerletSettings {
-  double skin_factor = 0.25;  // skin = skin_factor × largest bounding radius
+  double skin_factor = 0.25;  // skin = skin_factor × largest bounding radius (with adapt: the first and largest)
+  // Rebuild when |Δx| + core reach × |Δθ| (a bound on the motion of every
+  // core point) exceeds half the skin, not only |Δx|.
+  bool bound_rotation = false;
+  // Adapt the skin to the motion (feature lists, whose cost per step grows
+  // with the skin): after a rebuild that motion made due, the next skin is
+  // the one that would have lasted target_steps steps, geometric mean with
+  // the last one, between min_skin_factor and skin_factor.
+  bool adapt = false;
+  double min_skin_factor = 0.02;
+  double target_steps = 100;
 };
 
 class VerletList {
  public:
   explicit VerletList(VerletSettings s = {}) : settings_(s) {}
 
-  // True when the list must be rebuilt before the next force evaluation.
-  bool needs_rebuild(const Particles& p) const;
+  // New settings; the next needs_rebuild() is true.
+  void set_settings(const VerletSettings& s) {
+    settings_ = s;
+    factor_ = s.skin_factor;
+    reference_.clear();
+  }
+  // True when the list must be rebuilt before the next force evaluation;
+  // called once per force evaluation (it counts them for adapt).
+  bool needs_rebuild(const Particles& p);
   // Candidate pairs, sorted by (i, j): |x_i − x_j| < R_i + R_j + skin.
   void build(const Particles& p, std::vector<ParticlePair>& pairs);
   double skin() const { return skin_; }
+  double skin_factor() const { return factor_; }  // of the next build
   std::uint64_t builds() const { return builds_; }
   // Cells of the last build's grid (at most ~12 per particle).
   std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
 
  private:
+  void adapt_skin();
+
   VerletSettings settings_;
+  double factor_ = settings_.skin_factor;  // the skin of the next build, in largest bounding radii
   double skin_ = 0;
+  std::uint64_t checks_ = 0;  // needs_rebuild() calls since the last build
+  bool moved_ = false;        // the last needs_rebuild() was true because of motion
   std::vector<Vec2> reference_;
+  std::vector<double> reference_angle_;  // with bound_rotation
   std::vector<std::uint32_t> cell_start_, cell_items_, fill_;  // fill_: the bucket cursors of a build
   std::uint64_t builds_ = 0;
 };

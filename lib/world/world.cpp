@@ -21,6 +21,18 @@ ContactSettings with_friction(ContactSettings c, double mu) {
 }
 }  // namespace
 
+namespace {
+// Feature lists need the vertices within half the skin, and their cost per
+// step grows with it: the skin follows the motion. Without them a pair
+// beyond reach costs one bounding-circle test, and the fixed skin rebuilds
+// less often (law A: no measurable gain from a smaller one).
+VerletSettings neighbour_settings(bool feature_lists) {
+  VerletSettings s;
+  s.bound_rotation = s.adapt = feature_lists;
+  return s;
+}
+}  // namespace
+
 World::World(Particles particles, std::optional<Walls> walls, const ContactSettings& contact, double wall_mu,
              Integrator integrator)
     : particles_(std::move(particles)),
@@ -36,7 +48,16 @@ World::World(Particles particles, std::optional<Walls> walls, const ContactSetti
   translation_acceleration_.assign(2 * n, 0.0);
   rotation_acceleration_.assign(n, 0.0);
   contacts_.resize_walls(n, walls_ ? kWallCount : 0);
+  feature_lists_ = std::visit([](const auto& law) { return std::decay_t<decltype(law)>::kFeatureLists; }, law_);
+  verlet_.set_settings(neighbour_settings(feature_lists_));
   particles_.update_world_vertices();
+  update_neighbours();
+}
+
+void World::set_feature_lists(bool on) {
+  const bool possible = std::visit([](const auto& law) { return std::decay_t<decltype(law)>::kFeatureLists; }, law_);
+  feature_lists_ = on && possible;
+  verlet_.set_settings(neighbour_settings(feature_lists_));
   update_neighbours();
 }
 
@@ -209,6 +230,14 @@ void World::update_neighbours() {
 void World::rebuild_neighbours() {
   verlet_.build(particles_, candidates_);
   contacts_.rebuild(candidates_, particles_.size());
+  if (!feature_lists_) return;
+  std::visit(
+      [&](const auto& law) {
+        if constexpr (std::decay_t<decltype(law)>::kFeatureLists)
+          features_.build(law.normal(), std::span<const PairContact>(contacts_.pairs()),
+                          [&](std::uint32_t i) { return body(i); }, verlet_.skin());
+      },
+      law_);
 }
 
 Body World::body(std::size_t i) const {
@@ -284,11 +313,18 @@ void World::pair_forces(const Law& law, double dt) {
     }
     r = PairResult{};
     const Vec2 xi = P.position[c.i], xj = P.position[c.j];
-    r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
+    auto apply = [&](const Vec2& point, const Vec2& f) {
       r.force_j += f;
       r.torque_j += cross(Vec2(point - xj), f);
       r.torque_i -= cross(Vec2(point - xi), f);
-    });
+    };
+    if constexpr (Law::kFeatureLists) {
+      if (feature_lists_) {
+        r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, apply, features_.of(static_cast<std::size_t>(p)));
+        continue;
+      }
+    }
+    r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, apply);
   }
 }
 

@@ -13,6 +13,7 @@
 #include "integrators/extrapolation.hpp"
 #include "integrators/integrator.hpp"
 #include "io/scene.hpp"
+#include "neighbours/feature_lists.hpp"
 #include "neighbours/verlet_list.hpp"
 #include "system/contact_table.hpp"
 #include "system/particles.hpp"
@@ -73,6 +74,13 @@ class World {
   // at the next initialise() (from_scene's, or the next step's). Off by
   // default: the plain step is unchanged.
   void enable_event_restart();
+
+  // Feature-level neighbour lists (neighbours/feature_lists.hpp): on by
+  // default for a law that has them (law B). Off, the law scans every
+  // vertex against every edge: the same points and bits, slower (for tests
+  // and benchmarks).
+  void set_feature_lists(bool on);
+  bool feature_lists() const { return feature_lists_; }
   bool event_restart() const { return events_.enabled; }
   const EventCounts& event_counts() const { return events_.counts; }
 
@@ -158,6 +166,8 @@ class World {
   std::vector<double> translation_acceleration_, rotation_acceleration_;
   VerletList verlet_;
   std::vector<ParticlePair> candidates_;
+  FeatureLists features_;  // per pair of contacts_, when feature_lists_
+  bool feature_lists_ = false;
   // One pair's contribution to the forces of a step (see pair_forces).
   struct PairResult {
     Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
