@@ -166,7 +166,9 @@ class SpheropolygonNormal {
   template <class Add>
   void near_features(const Body& i, const Body& j, double margin, Add&& add) const {
     if (i.vertices.size() == 1 && j.vertices.size() == 1) return;
-    const double reach = i.radius + j.radius + margin;
+    // A hair more than the margin: round-off in the vertices cannot make a
+    // pair at exactly reach + margin come within reach unlisted.
+    const double reach = i.radius + j.radius + margin * (1 + 1e-9);
     near_vertices_edges(i, j, false, reach, add);
     near_vertices_edges(j, i, true, reach, add);
   }
@@ -281,17 +283,28 @@ class SpheropolygonNormal {
   static void near_vertices_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Add& add) {
     const std::size_t nb = b.vertices.size(), edges = edge_count(nb);
     if (edges == 0) return;
+    std::array<EdgeFrame, kMaxPolygonVertices> local;
+    std::span<const EdgeFrame> frame = b.edges;
+    if (frame.size() < edges) {  // a body built without the cache
+      edge_frames(b.vertices, local);
+      frame = {local.data(), edges};
+    }
     double core = 0;
-    for (const Vec2& x : b.vertices) core = std::max(core, (x - b.position).norm());
-    const double cull = core + reach;
+    for (const Vec2& x : b.vertices) core = std::max(core, (x - b.position).squaredNorm());
+    const double cull = std::sqrt(core) + reach;
+    const double reach2 = reach * reach;
     for (std::size_t k = 0; k < a.vertices.size(); ++k) {
       const Vec2 v = a.vertices[k];
       if (!((v - b.position).squaredNorm() < cull * cull)) continue;
       for (std::size_t e = 0; e < edges; ++e) {
-        const Vec2 p = b.vertices[e], q = b.vertices[e + 1 == nb ? 0 : e + 1];
-        const Vec2 d = q - p, w = v - p;
-        const double t = std::clamp(w.dot(d) / std::max(d.squaredNorm(), std::numeric_limits<double>::min()), 0.0, 1.0);
-        if ((w - t * d).squaredNorm() < reach * reach) add(near_item(vertex_of_j, k, e));
+        // The segment distance from the frame: the foot of the
+        // perpendicular inside the edge, else the nearer end.
+        const Vec2 w = v - b.vertices[e];
+        const double u = frame[e].tangent.dot(w);
+        const double d2 = u <= 0                ? w.squaredNorm()
+                          : u >= frame[e].length ? (v - b.vertices[e + 1 == nb ? 0 : e + 1]).squaredNorm()
+                                                 : outward(frame[e]).dot(w) * outward(frame[e]).dot(w);
+        if (d2 < reach2) add(near_item(vertex_of_j, k, e));
       }
     }
   }

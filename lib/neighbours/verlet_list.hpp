@@ -21,14 +21,16 @@ struct ParticlePair {
 };
 
 struct VerletSettings {
-  double skin_factor = 0.25;  // skin = skin_factor × largest bounding radius (with adapt: the first and largest)
+  double skin_factor = 0.25;  // skin = skin_factor × largest bounding radius (with adapt: the largest)
   // Rebuild when |Δx| + core reach × |Δθ| (a bound on the motion of every
   // core point) exceeds half the skin, not only |Δx|.
   bool bound_rotation = false;
   // Adapt the skin to the motion (feature lists, whose cost per step grows
   // with the skin): after a rebuild that motion made due, the next skin is
   // the one that would have lasted target_steps steps, geometric mean with
-  // the last one, between min_skin_factor and skin_factor.
+  // the last one, between min_skin_factor and skin_factor. It starts at
+  // min_skin_factor: a fast scene then pays a few early rebuilds while the
+  // skin grows, a slow one (a packing under load) has its thin lists at once.
   bool adapt = false;
   double min_skin_factor = 0.02;
   double target_steps = 100;
@@ -36,12 +38,12 @@ struct VerletSettings {
 
 class VerletList {
  public:
-  explicit VerletList(VerletSettings s = {}) : settings_(s) {}
+  explicit VerletList(VerletSettings s = {}) { set_settings(s); }
 
   // New settings; the next needs_rebuild() is true.
   void set_settings(const VerletSettings& s) {
     settings_ = s;
-    factor_ = s.skin_factor;
+    factor_ = s.adapt ? s.min_skin_factor : s.skin_factor;
     reference_.clear();
   }
   // True when the list must be rebuilt before the next force evaluation;
@@ -59,7 +61,7 @@ class VerletList {
   void adapt_skin();
 
   VerletSettings settings_;
-  double factor_ = settings_.skin_factor;  // the skin of the next build, in largest bounding radii
+  double factor_ = 0;  // the skin of the next build, in largest bounding radii
   double skin_ = 0;
   std::uint64_t checks_ = 0;  // needs_rebuild() calls since the last build
   bool moved_ = false;        // the last needs_rebuild() was true because of motion

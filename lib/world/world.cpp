@@ -246,6 +246,12 @@ Body World::body(std::size_t i) const {
           particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i)};
 }
 
+void World::gather_bodies() {
+  const auto n = static_cast<std::ptrdiff_t>(particles_.size());
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) bodies_[static_cast<std::size_t>(i)] = body(static_cast<std::size_t>(i));
+}
+
 WallBody World::wall_body(int w) const {
   const Walls& W = *walls_;
   const Vec2 axis = (w == kLeft || w == kRight) ? Vec2(1, 0) : Vec2(0, 1);
@@ -320,11 +326,11 @@ void World::pair_forces(const Law& law, double dt) {
     };
     if constexpr (Law::kFeatureLists) {
       if (feature_lists_) {
-        r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, apply, features_.of(static_cast<std::size_t>(p)));
+        r.active = law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply, features_.of(static_cast<std::size_t>(p)));
         continue;
       }
     }
-    r.active = law.interact(body(c.i), body(c.j), c.state, dt, r.flows, apply);
+    r.active = law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply);
   }
 }
 
@@ -357,7 +363,7 @@ void World::wall_forces(const Law& law, double dt) {
       PairResult& r = wall_result_[slot];
       r = PairResult{};
       const Vec2 xi = P.position[k];
-      r.active = law.interact(body(k), wall[w], s, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
+      r.active = law.interact(bodies_[k], wall[w], s, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
         r.force_j += f;
         r.torque_i -= cross(Vec2(point - xi), f);
       });
@@ -436,8 +442,10 @@ void World::compute_forces(double dt) {
   // One parallel region: the three loops share out their iterations inside
   // it (orphaned `omp for`, each ending on a barrier), one thread when not
   // threaded.
+  bodies_.resize(particles_.size());
 #pragma omp parallel if (threaded_)
   {
+    gather_bodies();
     std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
     if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
     sum_forces();
