@@ -42,6 +42,7 @@ Spheropolygon random_shape(std::mt19937_64& rng) {
   std::sort(angle.begin(), angle.end());
   const double r = 0.8 + 0.4 * unit(rng);
   std::vector<Vec2> v;
+  v.reserve(angle.size());
   for (double a : angle) v.emplace_back(r * std::cos(a), r * std::sin(a));
   return Spheropolygon::from_world(v, 0.05 + 0.25 * unit(rng));
 }
