@@ -12,11 +12,11 @@ bool VerletList::needs_rebuild(const Particles& p) {
   if (settings_.bound_rotation) {
     // A core point at distance ≤ core reach from the centroid moves by at
     // most |Δx| + reach |Δθ| (the chord of a turn is shorter than its arc).
+    // |Δx| + r |Δθ| ≤ skin/2  ⟺  |Δx|² ≤ left² with left = skin/2 − r |Δθ| ≥ 0 (no root).
     const double limit = 0.5 * skin_;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double moved =
-          (p.position[i] - reference_[i]).norm() + p.core_reach(i) * std::abs(p.angle[i] - reference_angle_[i]);
-      if (!(moved <= limit)) return moved_ = true;
+      const double left = limit - p.core_reach(i) * std::abs(p.angle[i] - reference_angle_[i]);
+      if (!(left >= 0 && (p.position[i] - reference_[i]).squaredNorm() <= left * left)) return moved_ = true;
     }
     return false;
   }
