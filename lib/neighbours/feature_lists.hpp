@@ -41,7 +41,6 @@ class FeatureLists {
     // no allocation once warm.
     if (items_.capacity() < items_.size() + items_.size() / 8) items_.reserve(items_.size() + items_.size() / 4);
   }
-  void clear() { items_.clear(), start_.clear(); }
 
   std::span<const Item> of(std::size_t pair) const {
     return std::span(items_).subspan(start_[pair], start_[pair + 1] - start_[pair]);

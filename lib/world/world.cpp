@@ -48,10 +48,8 @@ World::World(Particles particles, std::optional<Walls> walls, const ContactSetti
   translation_acceleration_.assign(2 * n, 0.0);
   rotation_acceleration_.assign(n, 0.0);
   contacts_.resize_walls(n, walls_ ? kWallCount : 0);
-  feature_lists_ = std::visit([](const auto& law) { return std::decay_t<decltype(law)>::kFeatureLists; }, law_);
-  verlet_.set_settings(neighbour_settings(feature_lists_));
   particles_.update_world_vertices();
-  update_neighbours();
+  set_feature_lists(true);  // when the law has them; builds the neighbour lists
 }
 
 void World::set_feature_lists(bool on) {
