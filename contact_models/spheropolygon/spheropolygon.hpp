@@ -214,21 +214,24 @@ class SpheropolygonNormal {
   // is body j of the pair (then the normal is flipped to keep i → j).
   template <class Emit>
   void vertices_against_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Emit& emit) const {
-    const std::size_t edges = edge_count(b.vertices.size());
-    if (edges == 0) return;
-    double core = b.core_reach;
-    if (core < 0) {  // a body built without the cache: compute it here
-      double c2 = 0;
-      for (const Vec2& x : b.vertices) c2 = std::max(c2, (x - b.position).squaredNorm());
-      core = std::sqrt(c2);
-    }
-    if (b.edges.size() >= edges) {
-      scan(a, b, b.edges, core, vertex_of_j, reach, emit);
-      return;
-    }
+    if (edge_count(b.vertices.size()) == 0) return;
     std::array<EdgeFrame, kMaxPolygonVertices> local;
+    scan(a, b, frames_of(b, local), b.core_reach >= 0 ? b.core_reach : core_of(b), vertex_of_j, reach, emit);
+  }
+
+  // b's edge frames: the cached ones, or computed into `local` for a body
+  // built without the cache (tests, fuzzers).
+  static std::span<const EdgeFrame> frames_of(const Body& b, std::array<EdgeFrame, kMaxPolygonVertices>& local) {
+    const std::size_t edges = edge_count(b.vertices.size());
+    if (b.edges.size() >= edges) return b.edges.first(edges);
     edge_frames(b.vertices, local);
-    scan(a, b, {local.data(), edges}, core, vertex_of_j, reach, emit);
+    return {local.data(), edges};
+  }
+  // The largest distance of b's vertices from its position, from the vertices.
+  static double core_of(const Body& b) {
+    double c2 = 0;
+    for (const Vec2& x : b.vertices) c2 = std::max(c2, (x - b.position).squaredNorm());
+    return std::sqrt(c2);
   }
 
   // The scan of vertices_against_edges with b's edge frames and core reach.
@@ -278,20 +281,14 @@ class SpheropolygonNormal {
   }
 
   // near_features() for the vertices of `a` against the edges of `b`, by
-  // the segment distance (the clamped projection), culled by b's core reach.
+  // the segment distance, culled by b's core reach (from its vertices).
   template <class Add>
   static void near_vertices_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Add& add) {
     const std::size_t nb = b.vertices.size(), edges = edge_count(nb);
     if (edges == 0) return;
     std::array<EdgeFrame, kMaxPolygonVertices> local;
-    std::span<const EdgeFrame> frame = b.edges;
-    if (frame.size() < edges) {  // a body built without the cache
-      edge_frames(b.vertices, local);
-      frame = {local.data(), edges};
-    }
-    double core = 0;
-    for (const Vec2& x : b.vertices) core = std::max(core, (x - b.position).squaredNorm());
-    const double cull = std::sqrt(core) + reach;
+    const std::span<const EdgeFrame> frame = frames_of(b, local);
+    const double cull = core_of(b) + reach;
     const double reach2 = reach * reach;
     for (std::size_t k = 0; k < a.vertices.size(); ++k) {
       const Vec2 v = a.vertices[k];

@@ -8,7 +8,6 @@ namespace sprat {
 bool VerletList::needs_rebuild(const Particles& p) {
   ++checks_;
   if (reference_.size() != p.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
   if (settings_.bound_rotation) {
     // A core point at distance ≤ core reach from the centroid moves by at
     // most |Δx| + reach |Δθ| (the chord of a turn is shorter than its arc).
@@ -20,6 +19,7 @@ bool VerletList::needs_rebuild(const Particles& p) {
     }
     return false;
   }
+  const double limit2 = 0.25 * skin_ * skin_;
   for (std::size_t i = 0; i < p.size(); ++i)
     if ((p.position[i] - reference_[i]).squaredNorm() > limit2) return moved_ = true;
   return false;

@@ -322,13 +322,13 @@ void World::pair_forces(const Law& law, double dt) {
       r.torque_j += cross(Vec2(point - xj), f);
       r.torque_i -= cross(Vec2(point - xi), f);
     };
-    if constexpr (Law::kFeatureLists) {
-      if (feature_lists_) {
-        r.active = law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply, features_.of(static_cast<std::size_t>(p)));
-        continue;
-      }
-    }
-    r.active = law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply);
+    auto evaluate = [&](auto... near) {
+      return law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply, near...);
+    };
+    if constexpr (Law::kFeatureLists)
+      r.active = feature_lists_ ? evaluate(features_.of(static_cast<std::size_t>(p))) : evaluate();
+    else
+      r.active = evaluate();
   }
 }
 
