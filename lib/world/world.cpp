@@ -260,10 +260,24 @@ WallBody World::wall_body(int w) const {
 namespace {
 // Threads from this many candidate pairs on (see pair_forces).
 constexpr std::ptrdiff_t kParallelPairs = 1024;
-// Pairs per chunk handed to a thread: small enough that a thread whose core
-// is taken (a shared machine) leaves its share to the other instead of
-// holding up the step, large enough that the handing out is negligible.
-constexpr int kPairChunk = 64;
+// Particles per block: the threads share out blocks of particles, with the
+// pairs whose first particle is in the block (the table holds them in one
+// run) and their walls. A block's energy flows and forces on the walls are
+// summed by the thread that computed them, the blocks' sums in block order
+// afterwards: the bits depend neither on the thread count nor on the
+// candidates that do not touch (the skin), and no thread reads the other's
+// fresh results. (A sum over every pair's slot on the main thread took the
+// worker's cache lines each step: the worker's pairs then cost 2.4 times the
+// main thread's, and two threads gained nothing for law B.)
+constexpr std::size_t kBlock = 16;
+std::size_t blocks_of(std::size_t count) { return (count + kBlock - 1) / kBlock; }
+void add_flows(EnergyFlows& to, const EnergyFlows& from) {
+  to.normal_work += from.normal_work;
+  to.damping += from.damping;
+  to.sliding += from.sliding;
+  to.normal_energy += from.normal_energy;
+  to.tangential_energy += from.tangential_energy;
+}
 // Probe the slower mode once in this many calls (a probe of threads on a
 // loaded machine costs up to ~10 serial loops: ≤ 4 % at 256), and let a
 // mode's mean count only after its first samples (the first parallel region
@@ -289,46 +303,57 @@ void World::ThreadChoice::record(bool threaded, double seconds_taken) {
 // Pairs are independent: each is evaluated into its own slot of
 // `pair_result_` (shared out among the threads of compute_forces' parallel
 // region: an orphaned `omp for`, as in wall_forces and sum_forces); sum_forces then
-// adds the slots to the particles. The order of every sum is fixed by the
-// table, so the bits do not depend on the thread count. Threads only pay on
-// tables of some size: a parallel region per step costs more than a few
-// hundred pairs of narrow phase (measured at 100 grains, ~300 pairs: 13,300
-// steps/s on one thread, 1,600 on two with the cores shared, static
-// schedule), and on a loaded machine not at all (400 grains, load 9 on 2
-// cores: 8e4–1.3e5 particle-steps/s on two threads, 7.8e5–9.6e5 on one),
-// hence the measured choice in compute_forces. Dynamic chunks: the slots make
-// the order of evaluation irrelevant to the result.
+// adds the slots to the particles, and each block's energy flows go to its
+// slot of `pair_flows_` (see kBlock). The order of every sum is fixed by the table, so
+// the bits do not depend on the thread count. Threads only pay on tables of
+// some size: a parallel region per step costs more than a few hundred pairs
+// of narrow phase (measured at 100 grains, ~300 pairs: 13,300 steps/s on one
+// thread, 1,600 on two with the cores shared), and on a loaded machine not at
+// all (400 grains, load 9 on 2 cores: 8e4–1.3e5 particle-steps/s on two
+// threads, 7.8e5–9.6e5 on one), hence the measured choice in compute_forces.
+// A static schedule: each thread keeps its pairs' contact states, results and
+// feature lists in its own cache from step to step (with blocks handed out
+// dynamically they moved between the cores).
 template <class Law>
 void World::pair_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
-  const auto count = static_cast<std::ptrdiff_t>(pairs.size());
-#pragma omp for schedule(dynamic, kPairChunk)
-  for (std::ptrdiff_t p = 0; p < count; ++p) {
-    PairContact& c = pairs[static_cast<std::size_t>(p)];
-    PairResult& r = pair_result_[static_cast<std::size_t>(p)];
-    // Bounding circles apart: no narrow phase needed (and only the flag of
-    // the slot is read).
-    const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
-    if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
-      r.active = false;
-      if (c.state.touching || c.state.springs) c.state.release();
-      continue;
+  const std::size_t n = P.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    EnergyFlows block_flows;
+    const std::size_t first = static_cast<std::size_t>(b) * kBlock;
+    const std::uint32_t end = contacts_.first_as_i(std::min(n, first + kBlock));
+    for (std::size_t p = contacts_.first_as_i(first); p < end; ++p) {
+      PairContact& c = pairs[p];
+      PairResult& r = pair_result_[p];
+      // Bounding circles apart: no narrow phase needed (and only the flag of
+      // the slot is read).
+      const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
+      if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
+        r.active = false;
+        if (c.state.touching || c.state.springs) c.state.release();
+        continue;
+      }
+      r = PairResult{};
+      EnergyFlows flows;
+      const Vec2 xi = P.position[c.i], xj = P.position[c.j];
+      auto apply = [&](const Vec2& point, const Vec2& f) {
+        r.force_j += f;
+        r.torque_j += cross(Vec2(point - xj), f);
+        r.torque_i -= cross(Vec2(point - xi), f);
+      };
+      auto evaluate = [&](auto... near) {
+        return law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, flows, apply, near...);
+      };
+      if constexpr (Law::kFeatureLists)
+        r.active = feature_lists_ ? evaluate(features_.of(p)) : evaluate();
+      else
+        r.active = evaluate();
+      if (r.active) add_flows(block_flows, flows);
     }
-    r = PairResult{};
-    const Vec2 xi = P.position[c.i], xj = P.position[c.j];
-    auto apply = [&](const Vec2& point, const Vec2& f) {
-      r.force_j += f;
-      r.torque_j += cross(Vec2(point - xj), f);
-      r.torque_i -= cross(Vec2(point - xi), f);
-    };
-    auto evaluate = [&](auto... near) {
-      return law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, r.flows, apply, near...);
-    };
-    if constexpr (Law::kFeatureLists)
-      r.active = feature_lists_ ? evaluate(features_.of(static_cast<std::size_t>(p))) : evaluate();
-    else
-      r.active = evaluate();
+    pair_flows_[static_cast<std::size_t>(b)] = block_flows;
   }
 }
 
@@ -338,35 +363,46 @@ void World::pair_forces(const Law& law, double dt) {
 // their contact states (392 B each, 4 per particle: at 25,600 grains, reading
 // them all was 8 % of a step) are read. A flag also says whether the state may
 // hold anything: 0 only after the state was released or found no point.
-// Unknown states (a new table, a restored checkpoint) start at 1.
+// Unknown states (a new table, a restored checkpoint) start at 1. Each block
+// of particles sums its forces on the walls and its energy flows into its
+// slot of `wall_block_`.
 template <class Law>
 void World::wall_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
-  const auto n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp for schedule(dynamic, 4 * kPairChunk)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    for (int w = 0; w < kWallCount; ++w) {
-      const auto k = static_cast<std::size_t>(i);
-      const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-      if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
-        if (wall_active_[slot]) {
-          ContactState& s = contacts_.wall(k, w);
-          if (s.touching || s.springs) s.release();
-          wall_active_[slot] = 0;
+  const std::size_t n = P.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    WallBlock sums;
+    const std::size_t first = static_cast<std::size_t>(b) * kBlock;
+    for (std::size_t k = first; k < std::min(n, first + kBlock); ++k)
+      for (int w = 0; w < kWallCount; ++w) {
+        const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
+        if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
+          if (wall_active_[slot]) {
+            ContactState& s = contacts_.wall(k, w);
+            if (s.touching || s.springs) s.release();
+            wall_active_[slot] = 0;
+          }
+          continue;
         }
-        continue;
+        ContactState& s = contacts_.wall(k, w);
+        PairResult& r = wall_result_[slot];
+        r = PairResult{};
+        EnergyFlows flows;
+        const Vec2 xi = P.position[k];
+        r.active = law.interact(bodies_[k], wall[w], s, dt, flows, [&](const Vec2& point, const Vec2& f) {
+          r.force_j += f;
+          r.torque_i -= cross(Vec2(point - xi), f);
+        });
+        wall_active_[slot] = r.active ? 1 : 0;
+        if (!r.active) continue;
+        sums.force[w] += Walls::along_axis(w, r.force_j);
+        add_flows(sums.flows, flows);
       }
-      ContactState& s = contacts_.wall(k, w);
-      PairResult& r = wall_result_[slot];
-      r = PairResult{};
-      const Vec2 xi = P.position[k];
-      r.active = law.interact(bodies_[k], wall[w], s, dt, r.flows, [&](const Vec2& point, const Vec2& f) {
-        r.force_j += f;
-        r.torque_i -= cross(Vec2(point - xi), f);
-      });
-      wall_active_[slot] = r.active ? 1 : 0;
-    }
+    wall_block_[static_cast<std::size_t>(b)] = sums;
+  }
 }
 
 // The slots into forces, torques and accelerations, one particle at a time
@@ -411,20 +447,10 @@ void World::sum_forces() {
   }
 }
 
-namespace {
-void add_flows(EnergyFlows& to, const EnergyFlows& from) {
-  to.normal_work += from.normal_work;
-  to.damping += from.damping;
-  to.sliding += from.sliding;
-  to.normal_energy += from.normal_energy;
-  to.tangential_energy += from.tangential_energy;
-}
-}  // namespace
-
 // dt: the time step the springs and the energy accumulators advance by (0 for
 // the initial evaluation). Pairs, walls and the per-particle sums run on
-// threads when two measure faster than one (ThreadChoice); the energy flows
-// and the wall forces are summed afterwards on one thread, in table order.
+// threads when two measure faster than one (ThreadChoice); the blocks' energy
+// flows and wall forces are summed afterwards on one thread, in block order.
 void World::compute_forces(double dt) {
   PhaseTimer timer(times_.forces);
   const bool may_thread =
@@ -433,9 +459,11 @@ void World::compute_forces(double dt) {
   // Timed only while both modes are possible: no clock read otherwise.
   const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   pair_result_.resize(contacts_.pairs().size());
+  pair_flows_.resize(blocks_of(particles_.size()));
   if (walls_) {
     wall_result_.resize(particles_.size() * kWallSlots);
     wall_active_.resize(particles_.size() * kWallSlots, 1);
+    wall_block_.resize(blocks_of(particles_.size()));
   }
   // One parallel region: the three loops share out their iterations inside
   // it (orphaned `omp for`, each ending on a barrier), one thread when not
@@ -452,16 +480,12 @@ void World::compute_forces(double dt) {
     thread_choice_.record(threaded_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 
   EnergyFlows flows;
-  for (const PairResult& r : pair_result_)
-    if (r.active) add_flows(flows, r.flows);
+  for (const EnergyFlows& f : pair_flows_) add_flows(flows, f);
   if (walls_) {
     walls_->force.fill(0.0);
-    for (std::size_t k = 0; k < wall_result_.size(); ++k) {
-      if (!wall_active_[k]) continue;
-      const PairResult& r = wall_result_[k];
-      const int w = static_cast<int>(k % kWallSlots);
-      walls_->force[w] += Walls::along_axis(w, r.force_j);
-      add_flows(flows, r.flows);
+    for (const WallBlock& b : wall_block_) {
+      for (int w = 0; w < kWallCount; ++w) walls_->force[w] += b.force[w];
+      add_flows(flows, b.flows);
     }
     walls_->finish_forces();
     for (int w = 0; w < kWallCount; ++w) {

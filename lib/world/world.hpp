@@ -177,11 +177,18 @@ class World {
   struct PairResult {
     Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
     double torque_i = 0, torque_j = 0;
-    EnergyFlows flows;
     bool active = false;  // touched (otherwise the rest is stale and not read)
   };
   std::vector<PairResult> pair_result_;
   std::vector<PairResult> wall_result_;  // per (particle, wall): the wall is j
+  // Per block of particles (kBlock in world.cpp): the energy flows of its
+  // pairs; of its wall contacts, with their forces along each wall's axis.
+  struct WallBlock {
+    std::array<double, 4> force{};
+    EnergyFlows flows;
+  };
+  std::vector<EnergyFlows> pair_flows_;
+  std::vector<WallBlock> wall_block_;
   // Per (particle, wall): its slot is valid this step; 0 also means its
   // contact state is empty (see wall_forces).
   std::vector<std::uint8_t> wall_active_;
