@@ -1,5 +1,6 @@
 #include "integrators/gear.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -113,30 +114,27 @@ std::optional<GearPredictorCorrector> GearPredictorCorrector::from_scheme(std::s
   return GearPredictorCorrector(s, dt);
 }
 
-void GearPredictorCorrector::predict(std::span<double> x, std::span<double> v,
-                                     GearHistory& h) const {
+void GearPredictorCorrector::predict(std::span<double> x, std::span<double> v, GearHistory& h, Range r) const {
   check_sizes(x.size(), v.size(), h);
-  const std::size_t n = x.size();
+  const std::size_t k = r.first, n = r.end_within(x.size()) - std::min(k, x.size());
+  if (n == 0) return;
   if (values_ == 6)
-    predict_impl<6>(n, dt_, x.data(), v.data(), h.r[0].data(), h.r[1].data(), h.r[2].data(),
-                    h.r[3].data());
+    predict_impl<6>(n, dt_, &x[k], &v[k], &h.r[0][k], &h.r[1][k], &h.r[2][k], &h.r[3][k]);
   else
-    predict_impl<5>(n, dt_, x.data(), v.data(), h.r[0].data(), h.r[1].data(), h.r[2].data(),
-                    h.r[3].data());
+    predict_impl<5>(n, dt_, &x[k], &v[k], &h.r[0][k], &h.r[1][k], &h.r[2][k], &h.r[3][k]);
 }
 
-void GearPredictorCorrector::correct(std::span<double> x, std::span<double> v,
-                                     std::span<const double> a, GearHistory& h) const {
+void GearPredictorCorrector::correct(std::span<double> x, std::span<double> v, std::span<const double> a,
+                                     GearHistory& h, Range r) const {
   check_sizes(x.size(), v.size(), h);
   if (a.size() != x.size())
     throw std::invalid_argument("GearPredictorCorrector: acceleration size differs");
-  const std::size_t n = x.size();
+  const std::size_t k = r.first, n = r.end_within(x.size()) - std::min(k, x.size());
+  if (n == 0) return;
   if (values_ == 6)
-    correct_impl<6>(n, dt_, c_, x.data(), v.data(), a.data(), h.r[0].data(), h.r[1].data(),
-                    h.r[2].data(), h.r[3].data());
+    correct_impl<6>(n, dt_, c_, &x[k], &v[k], &a[k], &h.r[0][k], &h.r[1][k], &h.r[2][k], &h.r[3][k]);
   else
-    correct_impl<5>(n, dt_, c_, x.data(), v.data(), a.data(), h.r[0].data(), h.r[1].data(),
-                    h.r[2].data(), h.r[3].data());
+    correct_impl<5>(n, dt_, c_, &x[k], &v[k], &a[k], &h.r[0][k], &h.r[1][k], &h.r[2][k], &h.r[3][k]);
 }
 
 void GearPredictorCorrector::start(std::span<const double> a, GearHistory& h) const {

@@ -21,6 +21,7 @@
 #include <span>
 #include <string_view>
 #include <vector>
+#include "integrators/range.hpp"
 
 namespace sprat {
 
@@ -62,9 +63,11 @@ class GearPredictorCorrector {
 
   // x, v and a, and the history, are distinct arrays of equal size (no overlap).
   // x, v: positions and velocities (unscaled), updated in place to the predicted values.
-  void predict(std::span<double> x, std::span<double> v, GearHistory& h) const;
+  // r: the entries to advance (all by default).
+  void predict(std::span<double> x, std::span<double> v, GearHistory& h, Range r = {}) const;
   // a: accelerations evaluated at the predicted state.
-  void correct(std::span<double> x, std::span<double> v, std::span<const double> a, GearHistory& h) const;
+  void correct(std::span<double> x, std::span<double> v, std::span<const double> a, GearHistory& h,
+               Range r = {}) const;
   // Start of the history (resizes h to a.size()); x, v are the caller's.
   // a: accelerations at the initial (x, v); sets r2 = dt²/2 · a, r3..r5 = 0.
   // Consistent only if the initial jerk x''' vanishes (e.g. rest under

@@ -34,6 +34,7 @@
 #include "integrators/cvode.hpp"
 #include "io/checkpoint.hpp"
 #include "integrators/gear.hpp"
+#include "integrators/range.hpp"
 #include "integrators/verlet.hpp"
 
 namespace sprat {
@@ -122,14 +123,15 @@ class Integrator {
         s.method.start(a, h);
     }, state_);
   }
-  void predict(Block b, std::span<double> x, std::span<double> v) {
+  // x, v (and a) are the whole block; only the entries in r are advanced.
+  void predict(Block b, std::span<double> x, std::span<double> v, Range r = {}) {
     std::visit([&]<class S>(S& s) {
-      if constexpr (!kAdaptive<decltype(s.method)>) s.method.predict(x, v, s.history[index(b)]);
+      if constexpr (!kAdaptive<decltype(s.method)>) s.method.predict(x, v, s.history[index(b)], r);
     }, state_);
   }
-  void correct(Block b, std::span<double> x, std::span<double> v, std::span<const double> a) {
+  void correct(Block b, std::span<double> x, std::span<double> v, std::span<const double> a, Range r = {}) {
     std::visit([&]<class S>(S& s) {
-      if constexpr (!kAdaptive<decltype(s.method)>) s.method.correct(x, v, a, s.history[index(b)]);
+      if constexpr (!kAdaptive<decltype(s.method)>) s.method.correct(x, v, a, s.history[index(b)], r);
     }, state_);
   }
   // The adaptive solver in use, or nullptr for a fixed-step scheme.

@@ -19,6 +19,7 @@
 #include <span>
 #include <string_view>
 #include <vector>
+#include "integrators/range.hpp"
 
 namespace sprat {
 
@@ -52,10 +53,12 @@ class VelocityVerlet {
   // x, v, a and the history are distinct arrays of equal size (no overlap).
   // First half kick with the stored accelerations, then the drift: v becomes
   // v_{n+1/2}, x becomes x_{n+1}.
-  void predict(std::span<double> x, std::span<double> v, VerletHistory& h) const;
+  // r: the entries to advance (all by default).
+  void predict(std::span<double> x, std::span<double> v, VerletHistory& h, Range r = {}) const;
   // a: accelerations at (x_{n+1}, v_{n+1/2}). Second half kick; stores a.
   // x is not changed (it is part of the common interface).
-  void correct(std::span<double> x, std::span<double> v, std::span<const double> a, VerletHistory& h) const;
+  void correct(std::span<double> x, std::span<double> v, std::span<const double> a, VerletHistory& h,
+               Range r = {}) const;
   // a: accelerations at the initial state; resizes h and stores them.
   void start(std::span<const double> a, VerletHistory& h) const;
 

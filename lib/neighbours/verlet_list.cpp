@@ -5,23 +5,29 @@
 
 namespace sprat {
 
-bool VerletList::needs_rebuild(const Particles& p) {
+bool VerletList::needs_rebuild(const Particles& p, bool moved) {
   ++checks_;
   if (reference_.size() != p.size()) return true;
+  if (moved) moved_ = true;
+  return moved;
+}
+
+bool VerletList::moved_too_far(const Particles& p, std::size_t first, std::size_t end) const {
+  if (reference_.size() != p.size()) return false;
   if (settings_.bound_rotation) {
     // A core point at distance ≤ core reach from the centroid moves by at
     // most |Δx| + reach |Δθ| (the chord of a turn is shorter than its arc).
     // |Δx| + r |Δθ| ≤ skin/2  ⟺  |Δx|² ≤ left² with left = skin/2 − r |Δθ| ≥ 0 (no root).
     const double limit = 0.5 * skin_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = first; i < end; ++i) {
       const double left = limit - p.core_reach(i) * std::abs(p.angle[i] - reference_angle_[i]);
-      if (!(left >= 0 && (p.position[i] - reference_[i]).squaredNorm() <= left * left)) return moved_ = true;
+      if (!(left >= 0 && (p.position[i] - reference_[i]).squaredNorm() <= left * left)) return true;
     }
     return false;
   }
   const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if ((p.position[i] - reference_[i]).squaredNorm() > limit2) return moved_ = true;
+  for (std::size_t i = first; i < end; ++i)
+    if ((p.position[i] - reference_[i]).squaredNorm() > limit2) return true;
   return false;
 }
 

@@ -49,11 +49,8 @@ std::size_t Particles::add(const Spheropolygon& shape, double density) {
   return add_shape(shape, density, shape.radius());
 }
 
-void Particles::update_world_vertices(bool threaded) {
-  const auto count = static_cast<std::ptrdiff_t>(size());
-#pragma omp parallel for schedule(static) if (threaded)
-  for (std::ptrdiff_t p = 0; p < count; ++p) {
-    const auto i = static_cast<std::size_t>(p);
+void Particles::update_world_vertices(std::size_t first, std::size_t end) {
+  for (std::size_t i = first; i < end; ++i) {
     const double c = std::cos(angle[i]), s = std::sin(angle[i]);
     const Vec2 x = position[i];
     if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)

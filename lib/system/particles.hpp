@@ -58,7 +58,8 @@ class Particles {
   }
   // Largest distance of a core vertex from the position (rotation invariant).
   double core_reach(std::size_t i) const { return core_reach_[i]; }
-  void update_world_vertices(bool threaded = false);  // threaded: OpenMP over particles
+  void update_world_vertices() { update_world_vertices(0, size()); }
+  void update_world_vertices(std::size_t first, std::size_t end);  // of particles [first, end)
 
   // Flat views for the integrators: translation as 2N doubles, rotation as N.
   std::span<double> translation() { return {position.data()->data(), 2 * size()}; }

@@ -152,6 +152,35 @@ void World::initialise() {
   if (events_.enabled) events_.bridging = !restart_history();
 }
 
+namespace {
+// Threads from this many candidate pairs on (see pair_forces).
+constexpr std::ptrdiff_t kParallelPairs = 1024;
+// Particles per block: the threads share out blocks of particles, with the
+// pairs whose first particle is in the block (the table holds them in one
+// run) and their walls. A block's energy flows and forces on the walls are
+// summed by the thread that computed them, the blocks' sums in block order
+// afterwards: the bits depend neither on the thread count nor on the
+// candidates that do not touch (the skin), and no thread reads the other's
+// fresh results. (A sum over every pair's slot on the main thread took the
+// worker's cache lines each step: the worker's pairs then cost 2.4 times the
+// main thread's, and two threads gained nothing for law B.)
+constexpr std::size_t kBlock = 16;
+std::size_t blocks_of(std::size_t count) { return (count + kBlock - 1) / kBlock; }
+// Particles [first, end) of block b of n.
+std::pair<std::size_t, std::size_t> block_range(std::ptrdiff_t b, std::size_t n) {
+  const std::size_t first = static_cast<std::size_t>(b) * kBlock;
+  return {first, std::min(n, first + kBlock)};
+}
+void add_flows(EnergyFlows& to, const EnergyFlows& from) {
+  to.normal_work += from.normal_work;
+  to.damping += from.damping;
+  to.sliding += from.sliding;
+  to.normal_energy += from.normal_energy;
+  to.tangential_energy += from.tangential_energy;
+}
+constexpr auto kWallSlots = static_cast<std::size_t>(kWallCount);  // per particle
+}  // namespace
+
 void World::step() {
   if (!initialised_) initialise();
   if (CvodeIntegrator* solver = integrator_.adaptive()) {
@@ -159,8 +188,8 @@ void World::step() {
   } else if (events_.enabled) {
     step_with_events();  // world/event_restart.cpp
   } else {
-    predict();
-    update_neighbours();
+    const bool moved = predict();
+    update_neighbours(moved);
     compute_forces(integrator_.dt());
     correct();
   }
@@ -174,23 +203,42 @@ void World::step() {
 // run does (contact forces act over overlaps ≪ the size, resolved by tens of
 // steps). So: every coordinate finite, and |v| Δt < 0.1 of the bounding
 // radius for every particle. O(N), no allocation.
-void World::check_stability() const {
+void World::check_stability() {
   const Particles& P = particles_;
-  const double dt = integrator_.dt();
-  std::size_t worst = P.size();
-  double worst_ratio2 = 0.01;  // (|v| Δt / R)², no root or division in the loop
-  bool finite = true;
-  const double dt2 = dt * dt;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    const double r = P.bounding_radius(i);
-    const double moved2 = P.velocity[i].squaredNorm() * dt2;
-    const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) && std::isfinite(P.angle[i]) &&
-                    std::isfinite(P.angular_velocity[i]) && std::isfinite(moved2);
-    if (!ok) {
-      worst = i, finite = false;
-      break;
+  const std::size_t n = P.size();
+  const double dt = integrator_.dt(), dt2 = dt * dt;
+  worst_.resize(blocks_of(n));
+#pragma omp parallel for schedule(static) if (threaded_)
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(worst_.size()); ++b) {
+    const auto [first, end] = block_range(b, n);
+    Worst w{end, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
+    for (std::size_t i = first; i < end; ++i) {
+      const double r = P.bounding_radius(i);
+      const double moved2 = P.velocity[i].squaredNorm() * dt2;
+      const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) &&
+                      std::isfinite(P.angle[i]) && std::isfinite(P.angular_velocity[i]) && std::isfinite(moved2);
+      if (!ok) {
+        w = {i, 0, false};
+        break;
+      }
+      if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true};
     }
-    if (moved2 > worst_ratio2 * r * r) worst = i, worst_ratio2 = moved2 / (r * r);
+    worst_[static_cast<std::size_t>(b)] = w;
+  }
+  // The blocks in order: the first non-finite particle, else the first of
+  // the fastest (as one loop over the particles finds).
+  std::size_t worst = n;
+  double worst_ratio2 = 0.01;
+  bool finite = true;
+  for (std::size_t b = 0; b < worst_.size() && finite; ++b) {
+    const auto [first, end] = block_range(static_cast<std::ptrdiff_t>(b), n);
+    const Worst& w = worst_[b];
+    if (w.particle == end) continue;
+    if (!w.finite) {
+      worst = w.particle, finite = false;
+    } else if (w.ratio2 > worst_ratio2) {
+      worst = w.particle, worst_ratio2 = w.ratio2;
+    }
   }
   const double worst_ratio = std::sqrt(worst_ratio2);
   if (walls_)
@@ -209,20 +257,34 @@ void World::check_stability() const {
       steps_, time_, what, dt, k_n_, stable));
 }
 
-void World::predict() {
+// The particles' part of predict and correct runs on the threads when the
+// force loops do, in the same blocks and static schedule: each thread
+// advances the particles whose forces it computes, so their state stays in
+// its core's cache from phase to phase.
+bool World::predict() {
   PhaseTimer timer(times_.predict);
-  integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity());
-  integrator_.predict(Block::rotation, particles_.rotation(), particles_.rotation_velocity());
   if (walls_) {
     held_wall_position_ = walls_->position;
     integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
   }
-  particles_.update_world_vertices(threaded_);
+  const std::size_t n = particles_.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+  bool moved = false;
+#pragma omp parallel for schedule(static) if (threaded_) reduction(|| : moved)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const auto [first, end] = block_range(b, n);
+    integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity(),
+                        {2 * first, 2 * end});
+    integrator_.predict(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), {first, end});
+    particles_.update_world_vertices(first, end);
+    moved = moved || verlet_.moved_too_far(particles_, first, end);
+  }
+  return moved;
 }
 
-void World::update_neighbours() {
+void World::update_neighbours(bool moved) {
   PhaseTimer timer(times_.neighbours);
-  if (verlet_.needs_rebuild(particles_)) rebuild_neighbours();
+  if (verlet_.needs_rebuild(particles_, moved)) rebuild_neighbours();
 }
 
 void World::rebuild_neighbours() {
@@ -245,9 +307,13 @@ Body World::body(std::size_t i) const {
 }
 
 void World::gather_bodies() {
-  const auto n = static_cast<std::ptrdiff_t>(particles_.size());
+  const std::size_t n = particles_.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
 #pragma omp for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) bodies_[static_cast<std::size_t>(i)] = body(static_cast<std::size_t>(i));
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const auto [first, end] = block_range(b, n);
+    for (std::size_t i = first; i < end; ++i) bodies_[i] = body(i);
+  }
 }
 
 WallBody World::wall_body(int w) const {
@@ -257,48 +323,6 @@ WallBody World::wall_body(int w) const {
   return {Walls::inward_normal(w), W.offset(w), W.velocity[w] * axis, W.displacement(w) * axis, m};
 }
 
-namespace {
-// Threads from this many candidate pairs on (see pair_forces).
-constexpr std::ptrdiff_t kParallelPairs = 1024;
-// Particles per block: the threads share out blocks of particles, with the
-// pairs whose first particle is in the block (the table holds them in one
-// run) and their walls. A block's energy flows and forces on the walls are
-// summed by the thread that computed them, the blocks' sums in block order
-// afterwards: the bits depend neither on the thread count nor on the
-// candidates that do not touch (the skin), and no thread reads the other's
-// fresh results. (A sum over every pair's slot on the main thread took the
-// worker's cache lines each step: the worker's pairs then cost 2.4 times the
-// main thread's, and two threads gained nothing for law B.)
-constexpr std::size_t kBlock = 16;
-std::size_t blocks_of(std::size_t count) { return (count + kBlock - 1) / kBlock; }
-void add_flows(EnergyFlows& to, const EnergyFlows& from) {
-  to.normal_work += from.normal_work;
-  to.damping += from.damping;
-  to.sliding += from.sliding;
-  to.normal_energy += from.normal_energy;
-  to.tangential_energy += from.tangential_energy;
-}
-// Probe the slower mode once in this many calls (a probe of threads on a
-// loaded machine costs up to ~10 serial loops: ≤ 4 % at 256), and let a
-// mode's mean count only after its first samples (the first parallel region
-// starts the threads).
-constexpr std::uint64_t kProbeEvery = 256;
-constexpr int kWarmSamples = 3;
-constexpr auto kWallSlots = static_cast<std::size_t>(kWallCount);  // per particle
-}  // namespace
-
-bool World::ThreadChoice::pick() {
-  ++calls;
-  if (samples[1] < kWarmSamples) return true;
-  if (samples[0] < kWarmSamples) return false;
-  const bool faster = seconds[1] < seconds[0];
-  return calls % kProbeEvery == 0 ? !faster : faster;
-}
-
-void World::ThreadChoice::record(bool threaded, double seconds_taken) {
-  const std::size_t k = threaded ? 1 : 0;
-  seconds[k] = samples[k]++ < kWarmSamples ? seconds_taken : 0.75 * seconds[k] + 0.25 * seconds_taken;
-}
 
 // Pairs are independent: each is evaluated into its own slot of
 // `pair_result_` (shared out among the threads of compute_forces' parallel
@@ -323,9 +347,8 @@ void World::pair_forces(const Law& law, double dt) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks; ++b) {
     EnergyFlows block_flows;
-    const std::size_t first = static_cast<std::size_t>(b) * kBlock;
-    const std::uint32_t end = contacts_.first_as_i(std::min(n, first + kBlock));
-    for (std::size_t p = contacts_.first_as_i(first); p < end; ++p) {
+    const auto [first, end] = block_range(b, n);
+    for (std::size_t p = contacts_.first_as_i(first); p < contacts_.first_as_i(end); ++p) {
       PairContact& c = pairs[p];
       PairResult& r = pair_result_[p];
       // Bounding circles apart: no narrow phase needed (and only the flag of
@@ -375,8 +398,8 @@ void World::wall_forces(const Law& law, double dt) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t b = 0; b < blocks; ++b) {
     WallBlock sums;
-    const std::size_t first = static_cast<std::size_t>(b) * kBlock;
-    for (std::size_t k = first; k < std::min(n, first + kBlock); ++k)
+    const auto [first, end] = block_range(b, n);
+    for (std::size_t k = first; k < end; ++k)
       for (int w = 0; w < kWallCount; ++w) {
         const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
         if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
@@ -411,39 +434,42 @@ void World::wall_forces(const Law& law, double dt) {
 // then its walls in wall order.
 void World::sum_forces() {
   Particles& P = particles_;
-  const auto n = static_cast<std::ptrdiff_t>(P.size());
+  const std::size_t n = P.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
   const auto inv_m = P.inverse_mass();
   const auto inv_i = P.inverse_inertia();
   const bool walls = walls_.has_value();
 #pragma omp for schedule(static)
-  for (std::ptrdiff_t x = 0; x < n; ++x) {
-    const auto k = static_cast<std::size_t>(x);
-    Vec2 f = P.mass(k) * gravity_;
-    double t = 0;
-    for (const std::uint32_t q : contacts_.entries_as_j(k)) {
-      const PairResult& r = pair_result_[q];
-      if (!r.active) continue;
-      f += r.force_j;
-      t += r.torque_j;
-    }
-    for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
-      const PairResult& r = pair_result_[q];
-      if (!r.active) continue;
-      f -= r.force_j;
-      t += r.torque_i;
-    }
-    if (walls)
-      for (std::size_t w = 0; w < kWallSlots; ++w) {
-        if (!wall_active_[k * kWallSlots + w]) continue;
-        const PairResult& r = wall_result_[k * kWallSlots + w];
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const auto [first, end] = block_range(b, n);
+    for (std::size_t k = first; k < end; ++k) {
+      Vec2 f = P.mass(k) * gravity_;
+      double t = 0;
+      for (const std::uint32_t q : contacts_.entries_as_j(k)) {
+        const PairResult& r = pair_result_[q];
+        if (!r.active) continue;
+        f += r.force_j;
+        t += r.torque_j;
+      }
+      for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
+        const PairResult& r = pair_result_[q];
+        if (!r.active) continue;
         f -= r.force_j;
         t += r.torque_i;
       }
-    P.force[k] = f;
-    P.torque[k] = t;
-    translation_acceleration_[2 * k] = f.x() * inv_m[k];
-    translation_acceleration_[2 * k + 1] = f.y() * inv_m[k];
-    rotation_acceleration_[k] = t * inv_i[k];
+      if (walls)
+        for (std::size_t w = 0; w < kWallSlots; ++w) {
+          if (!wall_active_[k * kWallSlots + w]) continue;
+          const PairResult& r = wall_result_[k * kWallSlots + w];
+          f -= r.force_j;
+          t += r.torque_i;
+        }
+      P.force[k] = f;
+      P.torque[k] = t;
+      translation_acceleration_[2 * k] = f.x() * inv_m[k];
+      translation_acceleration_[2 * k + 1] = f.y() * inv_m[k];
+      rotation_acceleration_[k] = t * inv_i[k];
+    }
   }
 }
 
@@ -477,7 +503,7 @@ void World::compute_forces(double dt) {
     sum_forces();
   }
   if (may_thread)
-    thread_choice_.record(threaded_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 
   EnergyFlows flows;
   for (const EnergyFlows& f : pair_flows_) add_flows(flows, f);
@@ -503,9 +529,16 @@ void World::compute_forces(double dt) {
 
 void World::correct() {
   PhaseTimer timer(times_.correct);
-  integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
-                      translation_acceleration_);
-  integrator_.correct(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), rotation_acceleration_);
+  const std::size_t n = particles_.size();
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+#pragma omp parallel for schedule(static) if (threaded_)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const auto [first, end] = block_range(b, n);
+    integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
+                        translation_acceleration_, {2 * first, 2 * end});
+    integrator_.correct(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), rotation_acceleration_,
+                        {first, end});
+  }
   if (walls_) {
     integrator_.correct(Block::walls, walls_->positions(), walls_->velocities(), walls_->accelerations());
     // Fixed walls stay where they were, with no motion left in their history.

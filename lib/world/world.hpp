@@ -18,6 +18,7 @@
 #include "system/contact_table.hpp"
 #include "system/particles.hpp"
 #include "system/walls.hpp"
+#include "world/thread_choice.hpp"
 
 namespace sprat {
 
@@ -122,10 +123,20 @@ class World {
   }
 
  private:
-  void predict();
-  void update_neighbours();
+  // Returns whether some particle moved past the neighbour list's limit.
+  bool predict();
+  void update_neighbours() { update_neighbours(verlet_.moved_too_far(particles_, 0, particles_.size())); }
+  void update_neighbours(bool moved);
   void rebuild_neighbours();
-  void check_stability() const;
+  void check_stability();
+  // Per block of particles (check_stability): the first with a non-finite
+  // state, else the one that moved most (beyond the alarm); none: particle = the block's end.
+  struct Worst {
+    std::size_t particle = 0;
+    double ratio2 = 0;
+    bool finite = true;
+  };
+  std::vector<Worst> worst_;
   // Adaptive schemes (world/adaptive_step.cpp): one event interval.
   void advance_adaptive(CvodeIntegrator& solver);
   void pack_state(std::vector<double>& y, std::vector<double>& scale) const;
@@ -193,20 +204,9 @@ class World {
   // contact state is empty (see wall_forces).
   std::vector<std::uint8_t> wall_active_;
   void forget_wall_activity() { wall_active_.assign(wall_active_.size(), 1); }
-  // Whether the pair loop runs on threads, chosen by measuring both ways (the
-  // slots make the result independent of the choice): on a shared machine a
-  // thread that waits for a core holds up every step, and one thread wins.
-  // Keeps a running mean of the loop's wall time per mode, runs the faster,
-  // and now and then tries the other (world.cpp).
-  struct ThreadChoice {
-    std::array<double, 2> seconds{};  // [threaded]
-    std::array<int, 2> samples{};
-    std::uint64_t calls = 0;
-    bool pick();
-    void record(bool threaded, double seconds_taken);
-  };
+  // Whether this step's loops run on threads (see world/thread_choice.hpp).
   ThreadChoice thread_choice_;
-  bool threaded_ = false;  // this step's choice (the next predict's vertex update follows it)
+  bool threaded_ = false;  // this step's choice (the next predict follows it)
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
   std::array<double, 4> held_wall_position_{};
