@@ -171,6 +171,23 @@ std::pair<std::size_t, std::size_t> block_range(std::ptrdiff_t b, std::size_t n)
   const std::size_t first = static_cast<std::size_t>(b) * kBlock;
   return {first, std::min(n, first + kBlock)};
 }
+// Calls f(b) for every block of n particles, on the threads when `threaded`
+// (static schedule: each thread gets the same blocks in every phase), and
+// returns whether any call returned true. Not threaded, no parallel region
+// is opened: even a region of one thread costs libgomp system calls (8 per
+// step with four regions, ≈ 10 % of a 400-grain law-B step).
+template <class F>
+bool any_block(bool threaded, std::size_t n, F&& f) {
+  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+  bool any = false;
+  if (!threaded) {
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) any = f(b) || any;
+    return any;
+  }
+#pragma omp parallel for schedule(static) reduction(|| : any)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) any = f(b) || any;
+  return any;
+}
 void add_flows(EnergyFlows& to, const EnergyFlows& from) {
   to.normal_work += from.normal_work;
   to.damping += from.damping;
@@ -208,8 +225,7 @@ void World::check_stability() {
   const std::size_t n = P.size();
   const double dt = integrator_.dt(), dt2 = dt * dt;
   worst_.resize(blocks_of(n));
-#pragma omp parallel for schedule(static) if (threaded_)
-  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(worst_.size()); ++b) {
+  any_block(threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     Worst w{end, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
     for (std::size_t i = first; i < end; ++i) {
@@ -224,7 +240,8 @@ void World::check_stability() {
       if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true};
     }
     worst_[static_cast<std::size_t>(b)] = w;
-  }
+    return false;
+  });
   // The blocks in order: the first non-finite particle, else the first of
   // the fastest (as one loop over the particles finds).
   std::size_t worst = n;
@@ -268,18 +285,14 @@ bool World::predict() {
     integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
   }
   const std::size_t n = particles_.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
-  bool moved = false;
-#pragma omp parallel for schedule(static) if (threaded_) reduction(|| : moved)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  return any_block(threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity(),
                         {2 * first, 2 * end});
     integrator_.predict(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), {first, end});
     particles_.update_world_vertices(first, end);
-    moved = moved || verlet_.moved_too_far(particles_, first, end);
-  }
-  return moved;
+    return verlet_.moved_too_far(particles_, first, end);
+  });
 }
 
 void World::update_neighbours(bool moved) {
@@ -491,16 +504,21 @@ void World::compute_forces(double dt) {
     wall_active_.resize(particles_.size() * kWallSlots, 1);
     wall_block_.resize(blocks_of(particles_.size()));
   }
-  // One parallel region: the three loops share out their iterations inside
-  // it (orphaned `omp for`, each ending on a barrier), one thread when not
-  // threaded.
+  // One parallel region: the four loops share out their iterations inside
+  // it (orphaned `omp for`, each ending on a barrier); when not threaded
+  // they run on this thread with no region.
   bodies_.resize(particles_.size());
-#pragma omp parallel if (threaded_)
-  {
+  const auto loops = [&] {
     gather_bodies();
     std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
     if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
     sum_forces();
+  };
+  if (threaded_) {
+#pragma omp parallel
+    loops();
+  } else {
+    loops();  // no region at all (see any_block)
   }
   if (may_thread)
     thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -530,15 +548,14 @@ void World::compute_forces(double dt) {
 void World::correct() {
   PhaseTimer timer(times_.correct);
   const std::size_t n = particles_.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
-#pragma omp parallel for schedule(static) if (threaded_)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  any_block(threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
                         translation_acceleration_, {2 * first, 2 * end});
     integrator_.correct(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), rotation_acceleration_,
                         {first, end});
-  }
+    return false;
+  });
   if (walls_) {
     integrator_.correct(Block::walls, walls_->positions(), walls_->velocities(), walls_->accelerations());
     // Fixed walls stay where they were, with no motion left in their history.
