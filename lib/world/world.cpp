@@ -336,13 +336,12 @@ WallBody World::wall_body(int w) const {
   return {Walls::inward_normal(w), W.offset(w), W.velocity[w] * axis, W.displacement(w) * axis, m};
 }
 
-
 // Pairs are independent: each is evaluated into its own slot of
 // `pair_result_` (shared out among the threads of compute_forces' parallel
 // region: an orphaned `omp for`, as in wall_forces and sum_forces); sum_forces then
 // adds the slots to the particles, and each block's energy flows go to its
-// slot of `pair_flows_` (see kBlock). The order of every sum is fixed by the table, so
-// the bits do not depend on the thread count. Threads only pay on tables of
+// slot of `pair_flows_` (see kBlock). The order of every sum is fixed by the
+// table, so the bits do not depend on the thread count. Threads only pay on tables of
 // some size: a parallel region per step costs more than a few hundred pairs
 // of narrow phase (measured at 100 grains, ~300 pairs: 13,300 steps/s on one
 // thread, 1,600 on two with the cores shared), and on a loaded machine not at
