@@ -196,9 +196,7 @@ class SpheropolygonNormal {
       const Vec2 v = a.vertices[k];
       if (!((v - b.position).squaredNorm() < cull * cull)) continue;
       const EdgeFrame& f = b.edges[e];
-      const Vec2 w = v - b.vertices[e];
-      const double s = f.tangent.y() * w.x() - f.tangent.x() * w.y();
-      if (!(std::abs(s) < reach)) continue;
+      if (!(std::abs(line_offset(f, v - b.vertices[e])) < reach)) continue;
       try_vertex_edge(a, b, k, e, b.edges.size(), f, vertex_of_j, reach, emit);
     }
   }
@@ -216,7 +214,7 @@ class SpheropolygonNormal {
   void vertices_against_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Emit& emit) const {
     if (edge_count(b.vertices.size()) == 0) return;
     std::array<EdgeFrame, kMaxPolygonVertices> local;
-    scan(a, b, frames_of(b, local), b.core_reach >= 0 ? b.core_reach : core_of(b), vertex_of_j, reach, emit);
+    scan(a, b, frames_of(b, local), core_reach_of(b), vertex_of_j, reach, emit);
   }
 
   // b's edge frames: the cached ones, or computed into `local` for a body
@@ -227,11 +225,19 @@ class SpheropolygonNormal {
     edge_frames(b.vertices, local);
     return {local.data(), edges};
   }
-  // The largest distance of b's vertices from its position, from the vertices.
-  static double core_of(const Body& b) {
+  // The largest distance of b's vertices from its position: the cached one,
+  // or from the vertices for a body built without the cache.
+  static double core_reach_of(const Body& b) {
+    if (b.core_reach >= 0) return b.core_reach;
     double c2 = 0;
     for (const Vec2& x : b.vertices) c2 = std::max(c2, (x - b.position).squaredNorm());
     return std::sqrt(c2);
+  }
+
+  // Signed distance of V = edge start + w from the edge's line (positive
+  // outside): the scan's line test and the feature lists' use the same bits.
+  static double line_offset(const EdgeFrame& f, const Vec2& w) {
+    return f.tangent.y() * w.x() - f.tangent.x() * w.y();
   }
 
   // The scan of vertices_against_edges with b's edge frames and core reach.
@@ -254,9 +260,7 @@ class SpheropolygonNormal {
       // Line test over every edge, no branch: bit e set when |s_e| < reach.
       std::uint32_t near = 0;
       for (std::size_t e = 0; e < edges; ++e) {
-        const Vec2 w = v - corner[e];
-        const double s = f[e].tangent.y() * w.x() - f[e].tangent.x() * w.y();
-        near |= static_cast<std::uint32_t>(std::abs(s) < reach) << e;
+        near |= static_cast<std::uint32_t>(std::abs(line_offset(f[e], v - corner[e])) < reach) << e;
       }
       while (near) {
         const auto e = static_cast<std::size_t>(std::countr_zero(near));
@@ -288,7 +292,7 @@ class SpheropolygonNormal {
     if (edges == 0) return;
     std::array<EdgeFrame, kMaxPolygonVertices> local;
     const std::span<const EdgeFrame> frame = frames_of(b, local);
-    const double cull = core_of(b) + reach;
+    const double cull = core_reach_of(b) + reach;
     const double reach2 = reach * reach;
     for (std::size_t k = 0; k < a.vertices.size(); ++k) {
       const Vec2 v = a.vertices[k];
@@ -297,10 +301,10 @@ class SpheropolygonNormal {
         // The segment distance from the frame: the foot of the
         // perpendicular inside the edge, else the nearer end.
         const Vec2 w = v - b.vertices[e];
-        const double u = frame[e].tangent.dot(w);
+        const double u = frame[e].tangent.dot(w), s = line_offset(frame[e], w);
         const double d2 = u <= 0                ? w.squaredNorm()
                           : u >= frame[e].length ? (v - b.vertices[e + 1 == nb ? 0 : e + 1]).squaredNorm()
-                                                 : outward(frame[e]).dot(w) * outward(frame[e]).dot(w);
+                                                 : s * s;
         if (d2 < reach2) add(near_item(vertex_of_j, k, e));
       }
     }
