@@ -47,10 +47,9 @@ class VerletList {
     reference_.clear();
   }
   // True when the list must be rebuilt before the next force evaluation;
-  // called once per force evaluation (it counts them for adapt).
-  bool needs_rebuild(const Particles& p) { return needs_rebuild(p, moved_too_far(p, 0, p.size())); }
-  // The same, with `moved` = moved_too_far over all particles, found by the
-  // caller (threads check their own blocks).
+  // called once per force evaluation (it counts them for adapt). `moved`:
+  // moved_too_far over all particles, found by the caller (threads check
+  // their own blocks).
   bool needs_rebuild(const Particles& p, bool moved);
   // Whether some particle of [first, end) moved past the limit since the last
   // build (false before the first build: needs_rebuild knows that case).

@@ -227,7 +227,7 @@ void World::check_stability() {
   worst_.resize(blocks_of(n));
   any_block(threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
-    Worst w{end, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
+    Worst w{n, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
     for (std::size_t i = first; i < end; ++i) {
       const double r = P.bounding_radius(i);
       const double moved2 = P.velocity[i].squaredNorm() * dt2;
@@ -248,9 +248,8 @@ void World::check_stability() {
   double worst_ratio2 = 0.01;
   bool finite = true;
   for (std::size_t b = 0; b < worst_.size() && finite; ++b) {
-    const auto [first, end] = block_range(static_cast<std::ptrdiff_t>(b), n);
     const Worst& w = worst_[b];
-    if (w.particle == end) continue;
+    if (w.particle == n) continue;
     if (!w.finite) {
       worst = w.particle, finite = false;
     } else if (w.ratio2 > worst_ratio2) {

@@ -130,7 +130,7 @@ class World {
   void rebuild_neighbours();
   void check_stability();
   // Per block of particles (check_stability): the first with a non-finite
-  // state, else the one that moved most (beyond the alarm); none: particle = the block's end.
+  // state, else the one that moved most (beyond the alarm); none: particle = N.
   struct Worst {
     std::size_t particle = 0;
     double ratio2 = 0;
