@@ -1,30 +1,41 @@
-// Law A's kernel, intersect_convex, on the candidate pairs of `sprat bench
-// speed`'s dense 400-grain packing (law A, after 200 steps): the fast
-// sign-matrix path as World::step calls it, and the exact chase it falls
-// back to, on the same pairs. The packing is prepared once and cached as
-// `sprat bench speed` caches it ($TMPDIR/sprat-throughput).
+// Law A's kernel, intersect_convex, on the candidate pairs of a packing: by
+// default `sprat bench speed`'s dense 400-grain packing (law A, after 200
+// steps; prepared once and cached as `sprat bench speed` caches it,
+// $TMPDIR/sprat-throughput), or the pairs of any scene given with --scene
+// (e.g. a prepared Table-1 sample, whose grains sit up to 20 sizes from the
+// origin: thin overlaps there need the refined area). The fast sign-matrix
+// path as World::step calls it, and the exact chase it falls back to, on the
+// same pairs; the counters say how many pairs touch.
 //
-//   build/bench/bench_clipping [--benchmark_repetitions=5]
+//   build/bench/bench_clipping [--scene FILE] [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "bench/speed.hpp"
 #include "geometry/clipping.hpp"
+#include "io/scene.hpp"
 
 namespace {
 
 using Poly = std::vector<sprat::Vec2>;
 
+std::string g_scene;  // --scene, or empty: the speed packing
+
 const std::vector<std::pair<Poly, Poly>>& packing_pairs() {
   static const std::vector<std::pair<Poly, Poly>> pairs = [] {
-    sprat::SpeedSettings s;
-    const char* tmp = std::getenv("TMPDIR");
-    s.cache_dir = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
-    sprat::World w = sprat::World::from_scene(sprat::speed_packing(s, "overlap_area", 400));
+    sprat::World w = [] {
+      if (!g_scene.empty()) return sprat::World::from_scene(sprat::load_scene(g_scene));
+      sprat::SpeedSettings s;
+      const char* tmp = std::getenv("TMPDIR");
+      s.cache_dir = std::string(tmp && *tmp ? tmp : "/tmp") + "/sprat-throughput";
+      return sprat::World::from_scene(sprat::speed_packing(s, "overlap_area", 400));
+    }();
     w.walls().hold_all(true);
     w.initialise();
     for (int k = 0; k < 200; ++k) w.step();
@@ -38,13 +49,47 @@ const std::vector<std::pair<Poly, Poly>>& packing_pairs() {
   return pairs;
 }
 
+void count_touching(benchmark::State& state) {
+  int touching = 0;
+  for (const auto& [P, Q] : packing_pairs()) touching += sprat::intersect_convex(P, Q).area > 0;
+  state.counters["pairs"] = static_cast<double>(packing_pairs().size());
+  state.counters["touching"] = touching;
+}
+
 void BM_IntersectConvex(benchmark::State& state) {
   const auto& pairs = packing_pairs();
   for (auto _ : state)
     for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+  count_touching(state);
 }
 BENCHMARK(BM_IntersectConvex);
+
+// The same on the touching pairs only, and on the others only.
+const std::vector<std::pair<Poly, Poly>>& pairs_where(bool touching) {
+  static const auto split = [] {
+    std::array<std::vector<std::pair<Poly, Poly>>, 2> out;
+    for (const auto& pq : packing_pairs()) out[sprat::intersect_convex(pq.first, pq.second).area > 0].push_back(pq);
+    return out;
+  }();
+  return split[touching];
+}
+
+void BM_IntersectConvexTouching(benchmark::State& state) {
+  const auto& pairs = pairs_where(true);
+  for (auto _ : state)
+    for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+}
+BENCHMARK(BM_IntersectConvexTouching);
+
+void BM_IntersectConvexApart(benchmark::State& state) {
+  const auto& pairs = pairs_where(false);
+  for (auto _ : state)
+    for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+}
+BENCHMARK(BM_IntersectConvexApart);
 
 void BM_Chase(benchmark::State& state) {
   const auto& pairs = packing_pairs();
@@ -60,4 +105,20 @@ BENCHMARK(BM_Chase);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  for (int k = 1; k < argc; ++k) {
+    if (std::strcmp(argv[k], "--scene") == 0 && k + 1 < argc) {
+      g_scene = argv[++k];
+    } else if (std::strncmp(argv[k], "--scene=", 8) == 0) {
+      g_scene = argv[k] + 8;
+    } else {
+      std::fprintf(stderr, "bench_clipping: unknown argument '%s' (--scene FILE, or Google Benchmark's --benchmark_*)\n",
+                   argv[k]);
+      return 2;
+    }
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -210,7 +210,16 @@ PointDD crossing_point_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const 
   const TwoDouble wx = dd_diff(q1.x(), p1.x()), wy = dd_diff(q1.y(), p1.y());
   const TwoDouble den = dd_add(dd_mul(ex, dy), dd_neg(dd_mul(ey, dx)));
   if (den.hi == 0) return {{p1.x(), 0.0}, {p1.y(), 0.0}};
-  const TwoDouble t = dd_div(dd_add(dd_mul(wx, dy), dd_neg(dd_mul(wy, dx))), den);
+  const TwoDouble num = dd_add(dd_mul(wx, dy), dd_neg(dd_mul(wy, dx)));
+  // t = num / den to double-double by one Newton correction of the plain
+  // quotient t0 (relative error a few u): the residual num − t0 den in
+  // double-double, divided by den, is t − t0 to a relative few u, so t0 plus
+  // it is good to ~u². One division where dd_div chains three (the refined
+  // corners were latency-bound on them).
+  const double inverse = 1 / den.hi;
+  const double t0 = num.hi * inverse;
+  const TwoDouble residual = dd_add(num, dd_neg(dd_mul(den, {t0, 0.0})));
+  const TwoDouble t = quick_two_sum(t0, residual.hi * inverse);
   return {dd_add({p1.x(), 0.0}, dd_mul(t, ex)), dd_add({p1.y(), 0.0}, dd_mul(t, ey))};
 }
 
