@@ -1,5 +1,6 @@
 // ThreadChoice: follows the faster mode, ignores the calls that pay for a
-// switch, and comes back to threads after a spell of one-thread calls.
+// switch, is not thrown by a rare slow call, and comes back to threads after
+// a spell of one-thread calls.
 #include "world/thread_choice.hpp"
 
 #include <gtest/gtest.h>
@@ -38,6 +39,27 @@ TEST(ThreadChoice, IgnoresTheCostOfASwitch) {
   ThreadChoice c;
   const double share = threaded_share(c, 20000, [](bool t, bool cold) { return t ? (cold ? 10.0 : 0.5) : 1.0; });
   EXPECT_GT(share, 0.95);
+}
+
+// Now and then a threaded call is held up (the worker descheduled: 20 calls'
+// worth), but on average threads still win (0.63 against 1.0): the choice
+// stays with them. When such calls are frequent enough that threads lose on
+// average (2.5 against 1.0), it leaves them: a probe of 8 calls often sees no
+// stall and wins, so they cost up to ~15 % over one thread.
+TEST(ThreadChoice, WeighsRareSlowCallsByTheirShare) {
+  double total = 0;
+  const auto with_stalls = [&total](int every) {
+    return [&total, every, count = 0](bool t, bool) mutable {
+      const double s = t ? (++count % every == 0 ? 20.0 : 0.55) : 1.0;
+      total += s;
+      return s;
+    };
+  };
+  ThreadChoice rare, frequent;
+  EXPECT_GT(threaded_share(rare, 40000, with_stalls(256)), 0.95);
+  total = 0;
+  threaded_share(frequent, 40000, with_stalls(10));
+  EXPECT_LT(total / 40000, 1.15);
 }
 
 // The machine gets busy (threads lose), then quiet again (threads win): the

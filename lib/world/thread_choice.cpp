@@ -16,6 +16,7 @@ bool ThreadChoice::pick() {
   } else {
     if (probing_) {  // the probe is over: the wait for the next follows its result
       probing_ = false;
+      if (probe_calls_ > 0) seconds_[mode_ ? 1 : 0] = probe_sum_ / probe_calls_;
       const bool won = seconds_[mode_ ? 1 : 0] < seconds_[mode_ ? 0 : 1];
       wait_ = won ? kFirstWait : std::min(2 * wait_, kLongestWait);
     }
@@ -25,6 +26,7 @@ bool ThreadChoice::pick() {
       since_probe_ = 0;
       burst_left_ = kBurst - 1;
       probing_ = true;
+      probe_sum_ = 0, probe_calls_ = 0;
       next = !faster;
     }
   }
@@ -36,7 +38,10 @@ bool ThreadChoice::pick() {
 void ThreadChoice::record(double seconds_taken) {
   if (run_ <= kColdCalls) return;
   const std::size_t k = mode_ ? 1 : 0;
-  seconds_[k] = samples_[k]++ < kWarmSamples ? seconds_taken : 0.75 * seconds_[k] + 0.25 * seconds_taken;
+  if (probing_) probe_sum_ += seconds_taken, ++probe_calls_;
+  const int n = samples_[k]++;
+  const double weight = n < kWarmSamples ? 1.0 / (n + 1) : kSmoothing;  // the plain mean while warming up
+  seconds_[k] += weight * (seconds_taken - seconds_[k]);
 }
 
 }  // namespace sprat

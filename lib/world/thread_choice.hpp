@@ -14,6 +14,13 @@
 // choice never went back to two threads.) A probe that loses waits twice as
 // long for the next one (up to kLongestWait calls): on a loaded machine a
 // threaded call can cost ten one-thread calls.
+//
+// The running mean forgets slowly (kSmoothing: about the last 64 calls), so
+// that one call held up by a descheduled worker (ten, forty times a normal
+// one on a shared VM) cannot outweigh the other mode's mean by itself; a
+// probe's mean is its own calls' (the probed mode's older mean is stale).
+// (With a quarter weight per call, Table 1 ran on one thread 45 % of the time
+// though two took 250 µs a step against 450 µs: single slow calls flipped it.)
 #include <array>
 #include <cstdint>
 
@@ -25,6 +32,7 @@ class ThreadChoice {
   static constexpr int kBurst = 8;         // calls of a probe, the cold ones included
   static constexpr int kWarmSamples = 3;   // counted calls per mode before choosing
   static constexpr std::uint64_t kFirstWait = 256, kLongestWait = 4096;
+  static constexpr double kSmoothing = 1.0 / 64;  // weight of a call in the running mean
 
   // The mode of the next call (true: threads).
   bool pick();
@@ -40,6 +48,8 @@ class ThreadChoice {
   int run_ = 0;          // calls of mode_ in a row, the last included
   int burst_left_ = 0;   // probe calls still to run (mode_ is the probe's)
   bool probing_ = false;
+  double probe_sum_ = 0;  // counted calls of the probe so far
+  int probe_calls_ = 0;
   std::uint64_t wait_ = kFirstWait, since_probe_ = 0;  // calls between probes; since the last
 };
 
