@@ -26,6 +26,7 @@ target_link_libraries(sprat_core
 add_library(sprat_lib STATIC
   packing/sample.cpp
   world/world.cpp
+  world/block_balance.cpp
   world/thread_choice.cpp
   world/adaptive_step.cpp
   world/event_restart.cpp

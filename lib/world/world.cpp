@@ -336,8 +336,9 @@ WallBody World::wall_body(int w) const {
 }
 
 // Pairs are independent: each is evaluated into its own slot of
-// `pair_result_` (shared out among the threads of compute_forces' parallel
-// region: an orphaned `omp for`, as in wall_forces and sum_forces); sum_forces then
+// `pair_result_` (the blocks shared out among the threads of compute_forces'
+// parallel region in runs of equal measured cost, see BlockBalance, with a
+// barrier at the end as an `omp for` has); sum_forces then
 // adds the slots to the particles, and each block's energy flows go to its
 // slot of `pair_flows_` (see kBlock). The order of every sum is fixed by the
 // table, so the bits do not depend on the thread count. Threads only pay on tables of
@@ -346,17 +347,21 @@ WallBody World::wall_body(int w) const {
 // thread, 1,600 on two with the cores shared), and on a loaded machine not at
 // all (400 grains, load 9 on 2 cores: 8e4–1.3e5 particle-steps/s on two
 // threads, 7.8e5–9.6e5 on one), hence the measured choice in compute_forces.
-// A static schedule: each thread keeps its pairs' contact states, results and
-// feature lists in its own cache from step to step (with blocks handed out
-// dynamically they moved between the cores).
+// Consecutive runs that move little: each thread keeps its pairs' contact
+// states, results and feature lists in its own cache from step to step (with
+// blocks handed out dynamically they moved between the cores).
 template <class Law>
 void World::pair_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
   const std::size_t n = P.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  // This thread's run of blocks (see BlockBalance), or all of them.
+  const bool threads = threaded_ && omp_in_parallel();
+  const auto [first_block, end_block] = threads ? pair_balance_.range(omp_get_thread_num(), omp_get_num_threads())
+                                                : std::pair<std::ptrdiff_t, std::ptrdiff_t>(0, blocks_of(n));
+  const bool timing = threads && pair_balance_.timing();
+  for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
+    const auto block_start = timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     EnergyFlows block_flows;
     const auto [first, end] = block_range(b, n);
     for (std::size_t p = contacts_.first_as_i(first); p < contacts_.first_as_i(end); ++p) {
@@ -388,7 +393,10 @@ void World::pair_forces(const Law& law, double dt) {
       if (r.active) add_flows(block_flows, flows);
     }
     pair_flows_[static_cast<std::size_t>(b)] = block_flows;
+    if (timing)
+      pair_balance_.record(b, std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start).count());
   }
+#pragma omp barrier
 }
 
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall
@@ -493,6 +501,7 @@ void World::compute_forces(double dt) {
   const bool may_thread =
       static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
   threaded_ = may_thread && thread_choice_.pick();
+  if (threaded_) pair_balance_.split(blocks_of(particles_.size()), omp_get_max_threads());
   // Timed only while both modes are possible: no clock read otherwise.
   const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   pair_result_.resize(contacts_.pairs().size());

@@ -18,6 +18,7 @@
 #include "system/contact_table.hpp"
 #include "system/particles.hpp"
 #include "system/walls.hpp"
+#include "world/block_balance.hpp"
 #include "world/thread_choice.hpp"
 
 namespace sprat {
@@ -204,8 +205,10 @@ class World {
   // contact state is empty (see wall_forces).
   std::vector<std::uint8_t> wall_active_;
   void forget_wall_activity() { wall_active_.assign(wall_active_.size(), 1); }
-  // Whether this step's loops run on threads (see world/thread_choice.hpp).
+  // Whether this step's loops run on threads (see world/thread_choice.hpp),
+  // and which blocks each thread takes in the pair loop.
   ThreadChoice thread_choice_;
+  BlockBalance pair_balance_;
   bool threaded_ = false;  // this step's choice (the next predict follows it)
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
