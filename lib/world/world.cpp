@@ -302,6 +302,7 @@ void World::update_neighbours(bool moved) {
 void World::rebuild_neighbours() {
   verlet_.build(particles_, candidates_);
   contacts_.rebuild(candidates_, particles_.size());
+  measure_wall_clearance();
   if (!feature_lists_) return;
   std::visit(
       [&](const auto& law) {
@@ -310,6 +311,24 @@ void World::rebuild_neighbours() {
                           [&](std::uint32_t i) { return body(i); }, verlet_.skin());
       },
       law_);
+}
+
+void World::measure_wall_clearance() {
+  if (!walls_) {
+    wall_clearance_.clear();
+    return;
+  }
+  const Particles& P = particles_;
+  const std::size_t n = P.size();
+  wall_clearance_.assign(blocks_of(n) * kWallSlots, std::numeric_limits<double>::infinity());
+  const double half_skin = 0.5 * verlet_.skin();
+  for (int w = 0; w < kWallCount; ++w) {
+    const Vec2 inward = Walls::inward_normal(w);
+    for (std::size_t k = 0; k < n; ++k) {
+      double& c = wall_clearance_[k / kBlock * kWallSlots + static_cast<std::size_t>(w)];
+      c = std::min(c, inward.dot(P.position[k]) - P.bounding_radius(k) - half_skin);
+    }
+  }
 }
 
 Body World::body(std::size_t i) const {
@@ -418,10 +437,19 @@ void World::wall_forces(const Law& law, double dt) {
   for (std::ptrdiff_t b = 0; b < blocks; ++b) {
     WallBlock sums;
     const auto [first, end] = block_range(b, n);
+    // Walls the whole block is clear of (see wall_clearance_), with a margin
+    // far above the rounding of the test below: their slots are only released.
+    std::array<bool, kWallCount> clear{};
+    if (wall_clearance_.size() == blocks_of(n) * kWallSlots)
+      for (int w = 0; w < kWallCount; ++w) {
+        const double c = wall_clearance_[static_cast<std::size_t>(b) * kWallSlots + static_cast<std::size_t>(w)];
+        clear[static_cast<std::size_t>(w)] = c - wall[w].offset > 1e-9 * (std::abs(c) + std::abs(wall[w].offset));
+      }
     for (std::size_t k = first; k < end; ++k)
       for (int w = 0; w < kWallCount; ++w) {
         const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-        if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
+        if (clear[static_cast<std::size_t>(w)] ||
+            wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
           if (wall_active_[slot]) {
             ContactState& s = contacts_.wall(k, w);
             if (s.touching || s.springs) s.release();
