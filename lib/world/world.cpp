@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -296,13 +297,13 @@ bool World::predict() {
 
 void World::update_neighbours(bool moved) {
   PhaseTimer timer(times_.neighbours);
-  if (verlet_.needs_rebuild(particles_, moved)) rebuild_neighbours();
+  if (verlet_.needs_rebuild(particles_, moved) || walls_advanced()) rebuild_neighbours();
 }
 
 void World::rebuild_neighbours() {
   verlet_.build(particles_, candidates_);
   contacts_.rebuild(candidates_, particles_.size());
-  measure_wall_clearance();
+  find_near_walls();
   if (!feature_lists_) return;
   std::visit(
       [&](const auto& law) {
@@ -313,22 +314,45 @@ void World::rebuild_neighbours() {
       law_);
 }
 
-void World::measure_wall_clearance() {
-  if (!walls_) {
-    wall_clearance_.clear();
-    return;
-  }
+// Until the next rebuild no particle moves more than half the skin from
+// where it is now, and no wall advances more than half the skin from where it
+// is now (walls_advanced forces a rebuild first). So a particle whose
+// inward·x − R exceeds a wall's offset by more than a skin (with a margin far
+// above rounding) cannot reach that wall before then: its bit stays clear,
+// and its state there, out of reach now, is released as wall_forces would.
+void World::find_near_walls() {
+  near_walls_.clear();
+  if (!walls_) return;
   const Particles& P = particles_;
   const std::size_t n = P.size();
-  wall_clearance_.assign(blocks_of(n) * kWallSlots, std::numeric_limits<double>::infinity());
-  const double half_skin = 0.5 * verlet_.skin();
+  const double skin = verlet_.skin();
+  near_walls_.assign(n, 0);
   for (int w = 0; w < kWallCount; ++w) {
     const Vec2 inward = Walls::inward_normal(w);
+    const double offset = walls_->offset(w);
+    near_walls_offset_[static_cast<std::size_t>(w)] = offset;
     for (std::size_t k = 0; k < n; ++k) {
-      double& c = wall_clearance_[k / kBlock * kWallSlots + static_cast<std::size_t>(w)];
-      c = std::min(c, inward.dot(P.position[k]) - P.bounding_radius(k) - half_skin);
+      const double clearance = inward.dot(P.position[k]) - P.bounding_radius(k) - offset;
+      if (!(clearance > skin * (1 + 1e-9) + 1e-12 * std::abs(offset))) {
+        near_walls_[k] |= static_cast<std::uint8_t>(1u << w);
+        continue;
+      }
+      const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
+      if (slot < wall_active_.size() && wall_active_[slot]) {
+        ContactState& state = contacts_.wall(k, w);
+        if (state.touching || state.springs) state.release();
+        wall_active_[slot] = 0;
+      }
     }
   }
+}
+
+bool World::walls_advanced() const {
+  if (!walls_ || near_walls_.empty()) return false;
+  const double half_skin = 0.5 * verlet_.skin();
+  for (int w = 0; w < kWallCount; ++w)
+    if (walls_->offset(w) - near_walls_offset_[static_cast<std::size_t>(w)] > half_skin) return true;
+  return false;
 }
 
 Body World::body(std::size_t i) const {
@@ -437,19 +461,13 @@ void World::wall_forces(const Law& law, double dt) {
   for (std::ptrdiff_t b = 0; b < blocks; ++b) {
     WallBlock sums;
     const auto [first, end] = block_range(b, n);
-    // Walls the whole block is clear of (see wall_clearance_), with a margin
-    // far above the rounding of the test below: their slots are only released.
-    std::array<bool, kWallCount> clear{};
-    if (wall_clearance_.size() == blocks_of(n) * kWallSlots)
-      for (int w = 0; w < kWallCount; ++w) {
-        const double c = wall_clearance_[static_cast<std::size_t>(b) * kWallSlots + static_cast<std::size_t>(w)];
-        clear[static_cast<std::size_t>(w)] = c - wall[w].offset > 1e-9 * (std::abs(c) + std::abs(wall[w].offset));
-      }
+    const bool masked = near_walls_.size() == n;
     for (std::size_t k = first; k < end; ++k)
-      for (int w = 0; w < kWallCount; ++w) {
+      // The walls that may be in reach (see find_near_walls), in wall order.
+      for (unsigned near = masked ? near_walls_[k] : (1u << kWallCount) - 1; near != 0; near &= near - 1) {
+        const int w = std::countr_zero(near);
         const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-        if (clear[static_cast<std::size_t>(w)] ||
-            wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
+        if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
           if (wall_active_[slot]) {
             ContactState& s = contacts_.wall(k, w);
             if (s.touching || s.springs) s.release();

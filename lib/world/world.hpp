@@ -204,13 +204,18 @@ class World {
   // Per (particle, wall): its slot is valid this step; 0 also means its
   // contact state is empty (see wall_forces).
   std::vector<std::uint8_t> wall_active_;
-  // Per (block, wall), at the last rebuild: the least inward·x − R of the
-  // block's particles, less half the skin. Until the next rebuild no particle
-  // moves further, so while it exceeds the wall's offset the block cannot
-  // reach that wall (see wall_forces). Empty without walls.
-  std::vector<double> wall_clearance_;
-  void measure_wall_clearance();
-  void forget_wall_activity() { wall_active_.assign(wall_active_.size(), 1); }
+  // Per particle, from the last rebuild: bit w set when wall w may come
+  // within its reach before the next one (see find_near_walls); the other
+  // slots are not visited. Empty (every wall visited) without walls or when
+  // the flags were forgotten.
+  std::vector<std::uint8_t> near_walls_;
+  std::array<double, 4> near_walls_offset_{};  // the walls' offsets they were found at
+  void find_near_walls();
+  bool walls_advanced() const;
+  void forget_wall_activity() {
+    wall_active_.assign(wall_active_.size(), 1);
+    near_walls_.clear();
+  }
   // Whether this step's loops run on threads (see world/thread_choice.hpp),
   // and which blocks each thread takes in the pair loop.
   ThreadChoice thread_choice_;
