@@ -56,11 +56,15 @@ void count_touching(benchmark::State& state) {
   state.counters["touching"] = touching;
 }
 
-void BM_IntersectConvex(benchmark::State& state) {
-  const auto& pairs = packing_pairs();
+// intersect_convex over `pairs`, once per iteration.
+void time_pairs(benchmark::State& state, const std::vector<std::pair<Poly, Poly>>& pairs) {
   for (auto _ : state)
     for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
+}
+
+void BM_IntersectConvex(benchmark::State& state) {
+  time_pairs(state, packing_pairs());
   count_touching(state);
 }
 BENCHMARK(BM_IntersectConvex);
@@ -74,21 +78,9 @@ const std::vector<std::pair<Poly, Poly>>& pairs_where(bool touching) {
   }();
   return split[touching];
 }
-
-void BM_IntersectConvexTouching(benchmark::State& state) {
-  const auto& pairs = pairs_where(true);
-  for (auto _ : state)
-    for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
-}
+void BM_IntersectConvexTouching(benchmark::State& state) { time_pairs(state, pairs_where(true)); }
 BENCHMARK(BM_IntersectConvexTouching);
-
-void BM_IntersectConvexApart(benchmark::State& state) {
-  const auto& pairs = pairs_where(false);
-  for (auto _ : state)
-    for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
-}
+void BM_IntersectConvexApart(benchmark::State& state) { time_pairs(state, pairs_where(false)); }
 BENCHMARK(BM_IntersectConvexApart);
 
 void BM_Chase(benchmark::State& state) {
