@@ -327,6 +327,10 @@ void World::find_near_walls() {
   const std::size_t n = P.size();
   const double skin = verlet_.skin();
   near_walls_.assign(n, 0);
+  // New slots start flagged (their states unknown, see wall_active_), so
+  // those left out are released and cleared below: sum_forces reads every
+  // flagged slot, and a slot left out is not visited before the next rebuild.
+  wall_active_.resize(n * kWallSlots, 1);
   for (int w = 0; w < kWallCount; ++w) {
     const Vec2 inward = Walls::inward_normal(w);
     const double offset = walls_->offset(w);
@@ -338,7 +342,7 @@ void World::find_near_walls() {
         continue;
       }
       const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-      if (slot < wall_active_.size() && wall_active_[slot]) {
+      if (wall_active_[slot]) {
         ContactState& state = contacts_.wall(k, w);
         if (state.touching || state.springs) state.release();
         wall_active_[slot] = 0;
