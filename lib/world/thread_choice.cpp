@@ -37,8 +37,11 @@ bool ThreadChoice::pick() {
 
 void ThreadChoice::record(double seconds_taken) {
   if (run_ <= kColdCalls) return;
+  if (probing_) {  // the probe's mean replaces the probed mode's when it ends
+    probe_sum_ += seconds_taken, ++probe_calls_;
+    return;
+  }
   const std::size_t k = mode_ ? 1 : 0;
-  if (probing_) probe_sum_ += seconds_taken, ++probe_calls_;
   const int n = samples_[k]++;
   const double weight = n < kWarmSamples ? 1.0 / (n + 1) : kSmoothing;  // the plain mean while warming up
   seconds_[k] += weight * (seconds_taken - seconds_[k]);

@@ -341,14 +341,17 @@ void World::find_near_walls() {
         near_walls_[k] |= static_cast<std::uint8_t>(1u << w);
         continue;
       }
-      const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-      if (wall_active_[slot]) {
-        ContactState& state = contacts_.wall(k, w);
-        if (state.touching || state.springs) state.release();
-        wall_active_[slot] = 0;
-      }
+      release_wall(k, w);
     }
   }
+}
+
+void World::release_wall(std::size_t k, int w) {
+  std::uint8_t& active = wall_active_[k * kWallSlots + static_cast<std::size_t>(w)];
+  if (!active) return;
+  ContactState& s = contacts_.wall(k, w);
+  if (s.touching || s.springs) s.release();
+  active = 0;
 }
 
 bool World::walls_advanced() const {
@@ -472,11 +475,7 @@ void World::wall_forces(const Law& law, double dt) {
         const int w = std::countr_zero(near);
         const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
         if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
-          if (wall_active_[slot]) {
-            ContactState& s = contacts_.wall(k, w);
-            if (s.touching || s.springs) s.release();
-            wall_active_[slot] = 0;
-          }
+          release_wall(k, w);
           continue;
         }
         ContactState& s = contacts_.wall(k, w);

@@ -212,6 +212,8 @@ class World {
   std::array<double, 4> near_walls_offset_{};  // the walls' offsets they were found at
   void find_near_walls();
   bool walls_advanced() const;
+  // Slot (k, w) out of reach: its state released, its flag cleared.
+  void release_wall(std::size_t k, int w);
   void forget_wall_activity() {
     wall_active_.assign(wall_active_.size(), 1);
     near_walls_.clear();
