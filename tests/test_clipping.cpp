@@ -828,12 +828,16 @@ TEST(Clipping, SutherlandHodgmanFallbackMatchesToo) {
 TEST(Clipping, DegenerateGridPairsMatchExactBooleanOperations) {
   // Vertices on a coarse common grid: touching vertices, shared and collinear
   // edges, containment, identical polygons and 180° vertices all occur; every
-  // other pair is then moved by a few ulps, to nearly-degenerate.
+  // other pair is then moved by a few ulps, to nearly-degenerate. Every
+  // other two pairs lie 5–10 sizes from the origin, where intersect_convex
+  // works about a local origin: its translation must be exact for these
+  // degeneracies to survive.
   Generator g(5);
   Errors err;
   int chase_gave_up = 0;
   for (int trial = 0; trial < 4000; ++trial) {
-    const Vec2 shift = 0x1p-6 * Vec2(g.integer(-20, 20), g.integer(-20, 20));
+    const int far = trial % 4 < 2 ? 0 : (trial % 8 < 4 ? 1 : -1) * g.integer(60, 60 * 10);
+    const Vec2 shift = 0x1p-6 * Vec2(g.integer(-20, 20) + far, g.integer(-20, 20) + far / 2);
     Poly P = g.grid_convex(6, shift);
     Poly Q = g.grid_convex(6, shift + 0x1p-6 * Vec2(g.integer(-4, 4), g.integer(-4, 4)));
     if (trial % 2 == 1) P = g.nudged(P), Q = g.nudged(Q);

@@ -248,37 +248,41 @@ CycleRun one_cycle(const std::string& scheme, double dt, double rtol, std::uint6
 
 }  // namespace
 
-// γ after the cycle at Δt, Δt/2 and Δt/4 (CVODE: the event interval, with
-// rtol, rtol/10, rtol/100). Each scheme's error estimate at Δt/4 is
+// γ after the cycle at h, h/2 and h/4 (CVODE: the event interval, with
+// rtol, rtol/10, rtol/100). Each scheme's error estimate at h/4 is
 // Richardson's with its observed order p = log2(|γ1 − γ2| / |γ2 − γ4|):
 // E = |γ2 − γ4| / (2^p − 1). Asserted: every scheme converges (the
 // differences shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤ E_a + E_b.
-// Why three resolutions: with only Δt and Δt/2 (E = |γ1 − γ2|, i.e. p = 1
-// assumed) the test passed on one prepared packing and failed on another
-// that differed only by the round-off of its preparation (deposition is
-// chaotic): CVODE's error at its Δt/2 was larger than |γ1 − γ2| (its
-// interval-end contact rules converge more slowly than first order here).
-// Measured (γ at Δt, Δt/2, Δt/4; observed order; E):
-//   gear5        6.080493e-3 6.084080e-3 6.087068e-3  0.26  1.5e-5
-//   gear4        6.080494e-3 6.084080e-3 6.087068e-3  0.26  1.5e-5
-//   verlet       6.080086e-3 6.084259e-3 6.086929e-3  0.64  4.7e-6
-//   cvode_adams  6.090119e-3 6.091095e-3 6.091473e-3  1.37  2.4e-7  (1.3 / 2.8 / 7.2 s)
-//   cvode_bdf    6.089646e-3 6.090822e-3 6.091325e-3  1.23  3.8e-7  (3.1 / 6.5 / 15.6 s)
-// The fixed-step schemes approach CVODE's value slowly (the Coulomb cap and
-// contact onsets act once per step): at Δt = 2.5 µs gear5's γ is 1.1e-5
-// (0.18 %) below CVODE's converged 6.0915e-3, cvode_adams's 1.4e-6.
+// Richardson holds only where the error is a smooth power of the step, and
+// the two families get there at different steps:
+//  * CVODE from its event interval h = Δt = 2.5 µs (rtol 1e-6), e.g.
+//    cvode_adams 6.090051e-3 6.091068e-3 6.091475e-3, p 1.32, E 2.7e-7;
+//  * the fixed-step schemes (the Coulomb cap and contact onsets act once per
+//    step) only below ≈ Δt/8. Above it their γ moves in steps — flat over a
+//    halving where no slip changes, then a jump — so the last difference can
+//    be far below the error left. gear5 against Δt (measured; CVODE's
+//    converged γ is 6.09150e-3–6.09156e-3): Δt 6.080388e-3, /2 6.086000e-3,
+//    /4 6.086851e-3, /8 6.087793e-3, /16 6.087881e-3, /32 6.089626e-3,
+//    /64 6.090854e-3, /128 6.091362e-3 (verlet at /64: 6.090854e-3, gear4
+//    the same to 1e-9). From Δt, Δt/2, Δt/4 the estimate was E 1.5e-7 for an
+//    error of 4.7e-6 (a round-off change of the overlap kernel moved the
+//    plateau; the estimate from those steps had passed before by luck, p
+//    0.26, E 1.5e-5). From Δt/16, /32, /64: p 0.51, E 2.9e-6 for an error of
+//    7e-7; from /32 on, p 1.27.
+// So the fixed-step schemes run at h = Δt/16 (≈ 13 s for the three steps).
 TEST(CvodeCycle, EverySchemeGivesTheSameGammaWithinItsErrorEstimate) {
   struct Case {
     std::string scheme;
-    double rtol;
+    double h, rtol;
     double gamma = 0, error = 0, order = 0;
   };
-  std::vector<Case> cases = {{"gear5", 0}, {"gear4", 0}, {"verlet", 0}, {"cvode_adams", 1e-6}, {"cvode_bdf", 1e-6}};
   const double dt = 2.5e-6;
+  std::vector<Case> cases = {{"gear5", dt / 16, 0},       {"gear4", dt / 16, 0},     {"verlet", dt / 16, 0},
+                             {"cvode_adams", dt, 1e-6}, {"cvode_bdf", dt, 1e-6}};
   for (Case& c : cases) {
-    const CycleRun r1 = one_cycle(c.scheme, dt, c.rtol);
-    const CycleRun r2 = one_cycle(c.scheme, dt / 2, c.rtol / 10);
-    const CycleRun r4 = one_cycle(c.scheme, dt / 4, c.rtol / 100);
+    const CycleRun r1 = one_cycle(c.scheme, c.h, c.rtol);
+    const CycleRun r2 = one_cycle(c.scheme, c.h / 2, c.rtol / 10);
+    const CycleRun r4 = one_cycle(c.scheme, c.h / 4, c.rtol / 100);
     const double d12 = std::abs(r1.gamma - r2.gamma), d24 = std::abs(r2.gamma - r4.gamma);
     c.order = std::log2(d12 / d24);
     c.gamma = r4.gamma;

@@ -687,29 +687,47 @@ inline std::uint32_t flips(std::uint32_t mask, int count) {
   return mask ^ (((mask << 1) | (mask >> (count - 1))) & all);
 }
 
-MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, const SoaPolygon& p_soa,
-                          const SoaPolygon& q_soa, Trace& trace) {
-  trace.count = 0;
-  trace.overflow = false;
+// The 2nm signs: [j] which P vertices lie left of Q's edge j, [i] which Q
+// vertices lie left of P's edge i.
+struct SignMasks {
+  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge, q_left_of_p_edge;
+  std::uint32_t p_inside, q_inside;  // vertices inside the other polygon
+};
+
+enum class Signs : std::uint8_t { kSeparated, kUnsure, kMeet };
+
+// Steps 1–2 (any frame: certain signs are the exact ones).
+Signs sign_masks(std::span<const Vec2> P, std::span<const Vec2> Q, const SoaPolygon& p_soa, const SoaPolygon& q_soa,
+                 SignMasks& s) {
   const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
-  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge{}, q_left_of_p_edge{};  // [j]: P vertices; [i]: Q vertices
   bool unsure = false;
-  std::uint32_t p_inside = (std::uint32_t{1} << n) - 1, q_inside = (std::uint32_t{1} << m) - 1;
-  const std::uint32_t all_p = p_inside, all_q = q_inside;
+  s.p_inside = (std::uint32_t{1} << n) - 1, s.q_inside = (std::uint32_t{1} << m) - 1;
   for (int j = 0; j < m; ++j) {
     const std::uint32_t c = left_mask(Q[j == 0 ? m - 1 : j - 1], Q[j], p_soa, unsure);
-    if (unsure) return MatrixResult::kUnsure;
-    if (c == 0) return MatrixResult::kTraced;  // Q's edge j separates: empty
-    p_left_of_q_edge[j] = c;
-    p_inside &= c;
+    if (unsure) return Signs::kUnsure;
+    if (c == 0) return Signs::kSeparated;  // Q's edge j separates: empty
+    s.p_left_of_q_edge[j] = c;
+    s.p_inside &= c;
   }
   for (int i = 0; i < n; ++i) {
     const std::uint32_t c = left_mask(P[i == 0 ? n - 1 : i - 1], P[i], q_soa, unsure);
-    if (unsure) return MatrixResult::kUnsure;
-    if (c == 0) return MatrixResult::kTraced;
-    q_left_of_p_edge[i] = c;
-    q_inside &= c;
+    if (unsure) return Signs::kUnsure;
+    if (c == 0) return Signs::kSeparated;
+    s.q_left_of_p_edge[i] = c;
+    s.q_inside &= c;
   }
+  return Signs::kMeet;
+}
+
+// Steps 3–4, on the polygons whose signs `s` holds (in the frame the points
+// are to be constructed in).
+MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, const SignMasks& s, Trace& trace) {
+  trace.count = 0;
+  trace.overflow = false;
+  const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
+  const auto& p_left_of_q_edge = s.p_left_of_q_edge;
+  const auto& q_left_of_p_edge = s.q_left_of_p_edge;
+  const std::uint32_t all_p = (std::uint32_t{1} << n) - 1, all_q = (std::uint32_t{1} << m) - 1;
 
   // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
@@ -728,9 +746,9 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
       }
     }
   if (crossings == 0) {
-    if (p_inside == all_p) {
+    if (s.p_inside == all_p) {
       for (const Vec2& p : P) trace.emit(p, true);
-    } else if (q_inside == all_q) {
+    } else if (s.q_inside == all_q) {
       for (const Vec2& q : Q) trace.emit(q, false);
     }
     return MatrixResult::kTraced;  // contained, or disjoint (then empty)
@@ -791,6 +809,44 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   return visited == crossings ? MatrixResult::kTraced : MatrixResult::kUnsure;
 }
 
+// ---------------------------------------------------------------------------
+// The local frame. A crossing's rounding grows with the coordinates'
+// magnitude (u |x|), and a thin overlap magnifies it by its aspect ratio: far
+// from the coordinate origin (Table 1's grains sit 5–15 sizes from it) most
+// face-to-face contacts were refined in double-double for the magnitude
+// alone. So both polygons are intersected about a local origin o chosen per
+// axis so that x − o is exact for every coordinate x of the pair (Sterbenz:
+// o/2 ≤ x ≤ 2o, which the box's midpoint satisfies when the box is at least
+// its own width from 0; nearer, o = 0 and |x| is of the size anyway). The
+// translated polygons are then the same configuration, every sign and so
+// every decision is unchanged, and only the constructed points, computed
+// small, are more accurate; the results are moved back (rounded once).
+
+using LocalVertices = std::array<Vec2, kMaxOverlapVertices>;
+
+double exact_shift(double lo, double hi) {
+  const bool far_from_zero = (lo > 0 && hi <= 2 * lo) || (hi < 0 && lo >= 2 * hi);
+  return far_from_zero ? 0.5 * (lo + hi) : 0.0;  // fl(lo + hi) lies in [2 lo, 2 hi]
+}
+
+Vec2 local_origin(const Box& a, const Box& b) {
+  return {exact_shift(std::min(a.lo.x(), b.lo.x()), std::max(a.hi.x(), b.hi.x())),
+          exact_shift(std::min(a.lo.y(), b.lo.y()), std::max(a.hi.y(), b.hi.y()))};
+}
+
+std::span<const Vec2> translated(std::span<const Vec2> V, const Vec2& origin, LocalVertices& buffer) {
+  if (origin == Vec2::Zero()) return V;
+  for (std::size_t k = 0; k < V.size(); ++k) buffer[k] = V[k] - origin;
+  return {buffer.data(), V.size()};
+}
+
+void move_by(Overlap& o, const Vec2& origin) {
+  if (origin == Vec2::Zero() || o.vertex_count == 0) return;
+  o.centroid += origin;
+  for (int k = 0; k < o.vertex_count; ++k) o.vertices[k] += origin;
+  for (int k = 0; k < o.crossing_count; ++k) o.crossings[k] += origin;
+}
+
 }  // namespace
 
 namespace detail {
@@ -800,7 +856,13 @@ bool intersect_convex_chase(std::span<const Vec2> P, std::span<const Vec2> Q, Ov
     clear(out);
     return true;
   }
-  return chase(P, Q, common_size(P, Q), out);
+  const Box p_box = box_of(P), q_box = box_of(Q);
+  const Vec2 origin = local_origin(p_box, q_box);
+  LocalVertices p_local, q_local;
+  const bool done = chase(translated(P, origin, p_local), translated(Q, origin, q_local),
+                          std::min(p_box.extent(), q_box.extent()), out);
+  move_by(out, origin);
+  return done;
 }
 
 // Sutherland–Hodgman: clip P by the left half-plane of each edge of Q in turn,
@@ -856,19 +918,28 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
   SoaPolygon p_soa, q_soa;
   const Box p_box = small ? to_soa(P, p_soa) : box_of(P), q_box = small ? to_soa(Q, q_soa) : box_of(Q);
   if (apart(p_box, q_box)) return out;
+  // The signs in the world frame (most candidate pairs end here, separated);
+  // the points of a pair that meets in the local one.
+  SignMasks masks;
+  const Signs signs = small ? sign_masks(P, Q, p_soa, q_soa, masks) : Signs::kUnsure;
+  if (signs == Signs::kSeparated) return out;
   const double size = std::min(p_box.extent(), q_box.extent());
-  if (small) {
-    Trace trace;
-    if (matrix_trace(P, Q, p_soa, q_soa, trace) == MatrixResult::kTraced &&
-        finalize(trace, out, EdgeRefinement{P, Q}, size))
-      return out;
+  const Vec2 origin = local_origin(p_box, q_box);
+  LocalVertices p_local, q_local;
+  const std::span<const Vec2> P_local = translated(P, origin, p_local), Q_local = translated(Q, origin, q_local);
+  Trace trace;
+  if (signs == Signs::kMeet && matrix_trace(P_local, Q_local, masks, trace) == MatrixResult::kTraced &&
+      finalize(trace, out, EdgeRefinement{P_local, Q_local}, size)) {
+    move_by(out, origin);
+    return out;
   }
   // Unsure signs (nearly degenerate contacts) or large polygons: the exact chase.
-  if (facing_edges_separate(P, Q, std::max(p_box.extent(), q_box.extent()))) {
+  if (facing_edges_separate(P_local, Q_local, std::max(p_box.extent(), q_box.extent()))) {
     clear(out);
     return out;
   }
-  if (!chase(P, Q, size, out)) out = detail::intersect_convex_clip(P, Q);
+  if (!chase(P_local, Q_local, size, out)) out = detail::intersect_convex_clip(P_local, Q_local);
+  move_by(out, origin);
   return out;
 }
 

@@ -27,7 +27,10 @@
 // Only the constructed points (crossings, area, centroid) carry rounding; a
 // crossing of nearly parallel edges is computed in double-double, and so are
 // area and centroid of a thin overlap (a face-to-face contact), whose corners'
-// rounding would otherwise be magnified by its aspect ratio. Tested against
+// rounding would otherwise be magnified by its aspect ratio. The points are
+// constructed about a local origin near the pair, to which both polygons are
+// moved exactly (so the refinement is needed for thin overlaps only, not for
+// grains far from the coordinate origin). Tested against
 // exact arithmetic to 1e-12 of the smaller polygon's area and size.
 // No heap, no exceptions, no state: safe to call from any thread.
 #include <array>
