@@ -24,7 +24,7 @@ BlockBalance timed(const std::vector<double>& cost, int steps = 1) {
 }
 
 double run_cost(const BlockBalance& balance, int thread, const std::vector<double>& cost) {
-  const auto [first, end] = balance.range(thread, 2);
+  const auto [first, end] = balance.range(thread, 2, cost.size());
   double sum = 0;
   for (auto b = first; b < end; ++b) sum += cost[static_cast<std::size_t>(b)];
   return sum;
@@ -34,10 +34,12 @@ TEST(BlockBalance, EqualRunsUntilTimed) {
   BlockBalance balance;
   balance.split(25, 2);
   EXPECT_TRUE(balance.timing());
-  EXPECT_EQ(balance.range(0, 2), std::make_pair(std::ptrdiff_t{0}, std::ptrdiff_t{12}));
-  EXPECT_EQ(balance.range(1, 2), std::make_pair(std::ptrdiff_t{12}, std::ptrdiff_t{25}));
-  // A team of another size than split was told: equal shares of all blocks.
-  EXPECT_EQ(balance.range(2, 3), std::make_pair(std::ptrdiff_t{16}, std::ptrdiff_t{25}));
+  EXPECT_EQ(balance.range(0, 2, 25), std::make_pair(std::ptrdiff_t{0}, std::ptrdiff_t{12}));
+  EXPECT_EQ(balance.range(1, 2, 25), std::make_pair(std::ptrdiff_t{12}, std::ptrdiff_t{25}));
+  // A team of another size than split was told, or another block count
+  // (the per-particle loops ask before the step's split): equal shares.
+  EXPECT_EQ(balance.range(2, 3, 25), std::make_pair(std::ptrdiff_t{16}, std::ptrdiff_t{25}));
+  EXPECT_EQ(balance.range(1, 2, 30), std::make_pair(std::ptrdiff_t{15}, std::ptrdiff_t{30}));
 }
 
 // The first half of the blocks costs three times the second: the cut moves
@@ -46,8 +48,8 @@ TEST(BlockBalance, RunsOfEqualCost) {
   std::vector<double> cost(24, 1.0);
   for (int b = 0; b < 12; ++b) cost[static_cast<std::size_t>(b)] = 3.0;
   const BlockBalance balance = timed(cost);
-  const auto [first0, end0] = balance.range(0, 2);
-  const auto [first1, end1] = balance.range(1, 2);
+  const auto [first0, end0] = balance.range(0, 2, cost.size());
+  const auto [first1, end1] = balance.range(1, 2, cost.size());
   EXPECT_EQ(first0, 0);
   EXPECT_EQ(end0, first1);
   EXPECT_EQ(end1, 24);
@@ -61,12 +63,12 @@ TEST(BlockBalance, RunsOfEqualCost) {
 TEST(BlockBalance, AHeldUpBlockMovesTheCutALittle) {
   const std::vector<double> cost(32, 1.0);
   BlockBalance balance = timed(cost, 1 + static_cast<int>(BlockBalance::kTimedEvery));  // timed twice
-  EXPECT_EQ(balance.range(0, 2).second, 16);
+  EXPECT_EQ(balance.range(0, 2, cost.size()).second, 16);
   while (!balance.timing()) balance.split(cost.size(), 2);
   for (std::size_t b = 0; b < cost.size(); ++b) balance.record(static_cast<std::ptrdiff_t>(b), b == 3 ? 100.0 : 1.0);
   balance.split(cost.size(), 2);
   // Block 3's cost: 1 + 0.25 (4 − 1) = 1.75, so the cut moves back by under one block.
-  const auto cut = balance.range(0, 2).second;
+  const auto cut = balance.range(0, 2, cost.size()).second;
   EXPECT_GE(cut, 15);
   EXPECT_LE(cut, 16);
 }

@@ -48,10 +48,10 @@ void BlockBalance::split(std::size_t blocks, int threads) {
   }
 }
 
-std::pair<std::ptrdiff_t, std::ptrdiff_t> BlockBalance::range(int thread, int team) const {
+std::pair<std::ptrdiff_t, std::ptrdiff_t> BlockBalance::range(int thread, int team, std::size_t blocks) const {
   const auto t = static_cast<std::size_t>(thread);
-  if (static_cast<std::size_t>(team) + 1 == bounds_.size()) return {bounds_[t], bounds_[t + 1]};
-  const auto n = static_cast<std::ptrdiff_t>(cost_.size());
+  const auto n = static_cast<std::ptrdiff_t>(blocks);
+  if (static_cast<std::size_t>(team) + 1 == bounds_.size() && bounds_.back() == n) return {bounds_[t], bounds_[t + 1]};
   return {n * thread / team, n * (thread + 1) / team};
 }
 

@@ -31,9 +31,10 @@ class BlockBalance {
   // Cuts `blocks` blocks into `threads` runs for the next step, and says
   // whether that step times its blocks.
   void split(std::size_t blocks, int threads);
-  // Blocks [first, end) of `thread` in a team of `team` threads: its run, or
-  // an equal share when the team is not the size given to split.
-  std::pair<std::ptrdiff_t, std::ptrdiff_t> range(int thread, int team) const;
+  // Blocks [first, end) of `thread` in a team of `team` threads out of
+  // `blocks`: its run, or an equal share when the team or the block count is
+  // not the one given to split.
+  std::pair<std::ptrdiff_t, std::ptrdiff_t> range(int thread, int team, std::size_t blocks) const;
   bool timing() const { return timing_; }
   // The time block b took this step (only when timing()); each block is
   // written by one thread.

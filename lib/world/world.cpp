@@ -172,21 +172,33 @@ std::pair<std::size_t, std::size_t> block_range(std::ptrdiff_t b, std::size_t n)
   const std::size_t first = static_cast<std::size_t>(b) * kBlock;
   return {first, std::min(n, first + kBlock)};
 }
-// Calls f(b) for every block of n particles, on the threads when `threaded`
-// (static schedule: each thread gets the same blocks in every phase), and
-// returns whether any call returned true. Not threaded, no parallel region
-// is opened: even a region of one thread costs libgomp system calls (8 per
-// step with four regions, ≈ 10 % of a 400-grain law-B step).
+// The blocks of n particles this thread takes in every loop over particles
+// or pairs: its run of the pair loop's split (BlockBalance), so that each
+// particle's state is written and read on one core from phase to phase (a
+// static schedule for the particle loops differed from the balanced runs of
+// the pairs; measured: one Table-1 cycle ≈ 4 % faster with one split); all
+// of them outside a threaded region.
+std::pair<std::ptrdiff_t, std::ptrdiff_t> own_blocks(const BlockBalance& balance, bool threaded, std::size_t n) {
+  if (threaded && omp_in_parallel()) return balance.range(omp_get_thread_num(), omp_get_num_threads(), blocks_of(n));
+  return {0, static_cast<std::ptrdiff_t>(blocks_of(n))};
+}
+// Calls f(b) for every block of n particles, on the threads (own_blocks)
+// when `threaded`, and returns whether any call returned true. Not threaded,
+// no parallel region is opened: even a region of one thread costs libgomp
+// system calls (8 per step with four regions, ≈ 10 % of a 400-grain law-B
+// step).
 template <class F>
-bool any_block(bool threaded, std::size_t n, F&& f) {
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+bool any_block(const BlockBalance& balance, bool threaded, std::size_t n, F&& f) {
   bool any = false;
   if (!threaded) {
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) any = f(b) || any;
+    for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks_of(n)); ++b) any = f(b) || any;
     return any;
   }
-#pragma omp parallel for schedule(static) reduction(|| : any)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) any = f(b) || any;
+#pragma omp parallel reduction(|| : any)
+  {
+    const auto [first, end] = own_blocks(balance, threaded, n);
+    for (std::ptrdiff_t b = first; b < end; ++b) any = f(b) || any;
+  }
   return any;
 }
 void add_flows(EnergyFlows& to, const EnergyFlows& from) {
@@ -226,7 +238,7 @@ void World::check_stability() {
   const std::size_t n = P.size();
   const double dt = integrator_.dt(), dt2 = dt * dt;
   worst_.resize(blocks_of(n));
-  any_block(threaded_, n, [&](std::ptrdiff_t b) {
+  any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     Worst w{n, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
     for (std::size_t i = first; i < end; ++i) {
@@ -285,7 +297,7 @@ bool World::predict() {
     integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
   }
   const std::size_t n = particles_.size();
-  return any_block(threaded_, n, [&](std::ptrdiff_t b) {
+  return any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity(),
                         {2 * first, 2 * end});
@@ -370,12 +382,12 @@ Body World::body(std::size_t i) const {
 
 void World::gather_bodies() {
   const std::size_t n = particles_.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto [first, end] = block_range(b, n);
     for (std::size_t i = first; i < end; ++i) bodies_[i] = body(i);
   }
+#pragma omp barrier
 }
 
 WallBody World::wall_body(int w) const {
@@ -405,11 +417,8 @@ void World::pair_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
   const std::size_t n = P.size();
-  // This thread's run of blocks (see BlockBalance), or all of them.
-  const bool threads = threaded_ && omp_in_parallel();
-  const auto [first_block, end_block] = threads ? pair_balance_.range(omp_get_thread_num(), omp_get_num_threads())
-                                                : std::pair<std::ptrdiff_t, std::ptrdiff_t>(0, blocks_of(n));
-  const bool timing = threads && pair_balance_.timing();
+  const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  const bool timing = threaded_ && omp_in_parallel() && pair_balance_.timing();
   for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto block_start = timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     EnergyFlows block_flows;
@@ -463,9 +472,10 @@ void World::wall_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
   const std::size_t n = P.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  // Each thread its own particles' walls: sum_forces, next, reads only the
+  // wall slots of the same particles, so no barrier between the two.
+  const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     WallBlock sums;
     const auto [first, end] = block_range(b, n);
     const bool masked = near_walls_.size() == n;
@@ -503,12 +513,11 @@ void World::wall_forces(const Law& law, double dt) {
 void World::sum_forces() {
   Particles& P = particles_;
   const std::size_t n = P.size();
-  const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
   const auto inv_m = P.inverse_mass();
   const auto inv_i = P.inverse_inertia();
   const bool walls = walls_.has_value();
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+  const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto [first, end] = block_range(b, n);
     for (std::size_t k = first; k < end; ++k) {
       Vec2 f = P.mass(k) * gravity_;
@@ -604,7 +613,7 @@ void World::compute_forces(double dt) {
 void World::correct() {
   PhaseTimer timer(times_.correct);
   const std::size_t n = particles_.size();
-  any_block(threaded_, n, [&](std::ptrdiff_t b) {
+  any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
     const auto [first, end] = block_range(b, n);
     integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
                         translation_acceleration_, {2 * first, 2 * end});
