@@ -586,10 +586,13 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
 // The sign-matrix intersection: the fast path of intersect_convex.
 //
 // Sketch:
-//   1. Every vertex of P against every edge of Q, and every vertex of Q
-//      against every edge of P: the floating-point orientation with its
-//      error bound (the filter of det_sign, same arithmetic), as bit masks —
-//      column j: which P vertices lie left of Q's edge j. Straight-line code,
+//   1. Every vertex of P against each edge of Q that meets P's bounding box
+//      (only those can cross ∂P: a crossing lies in both polygons' boxes),
+//      and every vertex of Q against each such edge of P: the floating-point
+//      orientation with its error bound (the filter of det_sign, same
+//      arithmetic), as bit masks — column j: which P vertices lie left of
+//      Q's edge j; other columns only where step 4 or a containment test
+//      asks (measured on Table 1: touching pairs −10 %). Straight-line code,
 //      no exact fallback: a sign within its bound (a vertex within ~1e-16 of
 //      an edge line: touching, shared edges, the test suite's grids) gives up
 //      and the caller runs the chase, which decides it exactly. Otherwise the
@@ -613,7 +616,7 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
 // The points and their boundary flags are those the chase traces, the same
 // crossings computed by the same function; only the first point of the cycle
 // may differ (area and centroid are summed about it: rounding-level changes).
-// Cost: 2nm filtered orientations without a data-dependent branch, then O(k)
+// Cost: at most 2nm filtered orientations without a data-dependent branch, then O(k)
 // for an overlap of k corners — against the chase's ≈ n + m advances, each
 // with branches on the geometry that a predictor cannot learn. Hand-written
 // because CGAL's exact Boolean operations (the test oracle) cost microseconds
@@ -687,71 +690,100 @@ inline std::uint32_t flips(std::uint32_t mask, int count) {
   return mask ^ (((mask << 1) | (mask >> (count - 1))) & all);
 }
 
-// The 2nm signs: [j] which P vertices lie left of Q's edge j, [i] which Q
-// vertices lie left of P's edge i.
-struct SignMasks {
-  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge, q_left_of_p_edge;
-  std::uint32_t p_inside, q_inside;  // vertices inside the other polygon
-};
-
-enum class Signs : std::uint8_t { kSeparated, kUnsure, kMeet };
-
-// Steps 1–2 (any frame: certain signs are the exact ones).
-Signs sign_masks(std::span<const Vec2> P, std::span<const Vec2> Q, const SoaPolygon& p_soa, const SoaPolygon& q_soa,
-                 SignMasks& s) {
-  const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
-  bool unsure = false;
-  s.p_inside = (std::uint32_t{1} << n) - 1, s.q_inside = (std::uint32_t{1} << m) - 1;
-  for (int j = 0; j < m; ++j) {
-    const std::uint32_t c = left_mask(Q[j == 0 ? m - 1 : j - 1], Q[j], p_soa, unsure);
-    if (unsure) return Signs::kUnsure;
-    if (c == 0) return Signs::kSeparated;  // Q's edge j separates: empty
-    s.p_left_of_q_edge[j] = c;
-    s.p_inside &= c;
-  }
-  for (int i = 0; i < n; ++i) {
-    const std::uint32_t c = left_mask(P[i == 0 ? n - 1 : i - 1], P[i], q_soa, unsure);
-    if (unsure) return Signs::kUnsure;
-    if (c == 0) return Signs::kSeparated;
-    s.q_left_of_p_edge[i] = c;
-    s.q_inside &= c;
-  }
-  return Signs::kMeet;
+// An edge's bounding box meets the box `b` (closed: touching counts). An
+// edge that crosses an edge of the other polygon meets that polygon's box
+// (the crossing is in both), so only these edges need their signs.
+bool edge_meets(const Vec2& a, const Vec2& c, const Box& b) {
+  return std::max(a.x(), c.x()) >= b.lo.x() && std::min(a.x(), c.x()) <= b.hi.x() &&
+         std::max(a.y(), c.y()) >= b.lo.y() && std::min(a.y(), c.y()) <= b.hi.y();
 }
 
-// Steps 3–4, on the polygons whose signs `s` holds (in the frame the points
-// are to be constructed in).
-MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, const SignMasks& s, Trace& trace) {
+// Edges (bit = head vertex) of V that meet box b.
+std::uint32_t edges_meeting(std::span<const Vec2> V, const Box& b) {
+  const int n = static_cast<int>(V.size());
+  std::uint32_t bits = 0;
+  for (int i = 0; i < n; ++i) bits |= static_cast<std::uint32_t>(edge_meets(V[i == 0 ? n - 1 : i - 1], V[i], b)) << i;
+  return bits;
+}
+
+// Steps 1–4. The signs from P and Q (world frame), their coordinates as
+// arrays and their boxes; the points from the polygons `local()` returns
+// (the same ones moved, see local_origin), asked for only when the overlap
+// is not empty.
+template <class Local>
+MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, const SoaPolygon& p_soa,
+                          const SoaPolygon& q_soa, const Box& p_box, const Box& q_box, const Local& local,
+                          Trace& trace) {
   trace.count = 0;
   trace.overflow = false;
   const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
-  const auto& p_left_of_q_edge = s.p_left_of_q_edge;
-  const auto& q_left_of_p_edge = s.q_left_of_p_edge;
   const std::uint32_t all_p = (std::uint32_t{1} << n) - 1, all_q = (std::uint32_t{1} << m) - 1;
+  // The signs, a column per edge when first needed: [j] which P vertices lie
+  // left of Q's edge j, [i] which Q vertices lie left of P's edge i.
+  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge, q_left_of_p_edge;
+  std::uint32_t have_q = 0, have_p = 0;
+  bool unsure = false;
+  const auto q_column = [&](int j) {
+    if (!((have_q >> j) & 1)) {
+      p_left_of_q_edge[j] = left_mask(Q[j == 0 ? m - 1 : j - 1], Q[j], p_soa, unsure);
+      have_q |= std::uint32_t{1} << j;
+    }
+    return p_left_of_q_edge[j];
+  };
+  const auto p_column = [&](int i) {
+    if (!((have_p >> i) & 1)) {
+      q_left_of_p_edge[i] = left_mask(P[i == 0 ? n - 1 : i - 1], P[i], q_soa, unsure);
+      have_p |= std::uint32_t{1} << i;
+    }
+    return q_left_of_p_edge[i];
+  };
 
   // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
+  // Only edges meeting the other's box are tried; an empty column is a
+  // separating axis (empty overlap).
+  const std::uint32_t p_edges = edges_meeting(P, q_box), q_edges = edges_meeting(Q, p_box);
+  for (std::uint32_t e = p_edges; e != 0; e &= e - 1)
+    if (p_column(std::countr_zero(e)) == 0 && !unsure) return MatrixResult::kTraced;
   std::array<int, kMatrixMax> exit_q, entry_p;
   exit_q.fill(-1), entry_p.fill(-1);
   int crossings = 0;
-  for (int j = 0; j < m; ++j)
-    for (std::uint32_t f = flips(p_left_of_q_edge[j], n); f != 0; f &= f - 1) {
+  for (std::uint32_t e = q_edges; e != 0; e &= e - 1) {
+    const int j = std::countr_zero(e);
+    const std::uint32_t column = q_column(j);
+    if (column == 0 && !unsure) return MatrixResult::kTraced;
+    for (std::uint32_t f = flips(column, n) & p_edges; f != 0; f &= f - 1) {
       const int i = std::countr_zero(f);
       if (!((flips(q_left_of_p_edge[i], m) >> j) & 1)) continue;
       ++crossings;
-      if ((p_left_of_q_edge[j] >> i) & 1) {
+      if ((column >> i) & 1) {
         entry_p[j] = i;
       } else {
         exit_q[i] = j;
       }
     }
+  }
+  if (unsure) return MatrixResult::kUnsure;
   if (crossings == 0) {
-    if (s.p_inside == all_p) {
-      for (const Vec2& p : P) trace.emit(p, true);
-    } else if (s.q_inside == all_q) {
-      for (const Vec2& q : Q) trace.emit(q, false);
+    // Contained (its box inside the other's first), or disjoint.
+    const auto inside = [&](const Box& a, const Box& b) {
+      return a.lo.x() >= b.lo.x() && a.hi.x() <= b.hi.x() && a.lo.y() >= b.lo.y() && a.hi.y() <= b.hi.y();
+    };
+    std::uint32_t p_inside = 0, q_inside = 0;
+    if (inside(p_box, q_box)) {
+      p_inside = all_p;
+      for (int j = 0; j < m; ++j) p_inside &= q_column(j);
+    } else if (inside(q_box, p_box)) {
+      q_inside = all_q;
+      for (int i = 0; i < n; ++i) q_inside &= p_column(i);
     }
-    return MatrixResult::kTraced;  // contained, or disjoint (then empty)
+    if (unsure) return MatrixResult::kUnsure;
+    if (p_inside == all_p) {
+      for (const Vec2& p : local().first) trace.emit(p, true);
+    } else if (q_inside == all_q) {
+      for (const Vec2& q : local().second) trace.emit(q, false);
+    }
+    return MatrixResult::kTraced;
   }
 
   // Start where the chase meets its first crossing, so that the trace is the
@@ -759,15 +791,18 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   // line come out bit for bit as the chase's (the fallback and the tests'
   // reference): from the facing edges, the chase's advance rule on the
   // signs above and the (filtered) turn of the two edges.
-  const Vec2 p_centre = vertex_mean(P), towards_q = vertex_mean(Q) - p_centre;
-  int i = support(P, towards_q), j = support(Q, Vec2(-towards_q));
+  // (In the frame the chase runs in: the facing edges come from rounded means.)
+  const auto [P_local, Q_local] = local();
+  const Vec2 p_centre = vertex_mean(P_local), towards_q = vertex_mean(Q_local) - p_centre;
+  int i = support(P_local, towards_q), j = support(Q_local, Vec2(-towards_q));
   for (int step = 0;; ++step) {
     if (step > 2 * (n + m)) return MatrixResult::kUnsure;
     const int i1 = i == 0 ? n - 1 : i - 1, j1 = j == 0 ? m - 1 : j - 1;
-    const std::uint32_t p_sides = p_left_of_q_edge[j], q_sides = q_left_of_p_edge[i];
+    const std::uint32_t p_sides = q_column(j), q_sides = p_column(i);
+    if (unsure) return MatrixResult::kUnsure;
     const bool side_a = (p_sides >> i) & 1, side_b = (q_sides >> j) & 1;
     if (side_a != static_cast<bool>((p_sides >> i1) & 1) && side_b != static_cast<bool>((q_sides >> j1) & 1)) break;
-    const Vec2 &pa1 = P[i1], &pa = P[i], &qb1 = Q[j1], &qb = Q[j];
+    const Vec2 &pa1 = P_local[i1], &pa = P_local[i], &qb1 = Q_local[j1], &qb = Q_local[j];
     const double left = (pa.x() - pa1.x()) * (qb.y() - qb1.y()), right = (pa.y() - pa1.y()) * (qb.x() - qb1.x());
     const double turn = left - right;
     if (!(std::abs(turn) > kDetErrorBound * (std::abs(left) + std::abs(right)))) return MatrixResult::kUnsure;
@@ -779,7 +814,7 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   const int first_i = i, first_j = j;
   bool on_p = (p_left_of_q_edge[j] >> i) & 1;  // P enters Q at the first crossing
   const auto emit_crossing = [&](bool enters_q) {
-    const Crossing x = crossing_point(P[i == 0 ? n - 1 : i - 1], P[i], Q[j == 0 ? m - 1 : j - 1], Q[j], 1, 1, 1, 1);
+    const Crossing x = crossing_point(P_local[i == 0 ? n - 1 : i - 1], P_local[i], Q_local[j == 0 ? m - 1 : j - 1], Q_local[j], 1, 1, 1, 1);
     trace.emit(x.point, enters_q, false, Source::kEdgeCrossing, i, j);
   };
   emit_crossing(on_p);
@@ -788,14 +823,14 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   for (;;) {
     if (on_p) {
       while (exit_q[i] < 0) {  // along ∂P inside Q
-        trace.emit(P[i], true);
+        trace.emit(P_local[i], true);
         i = i + 1 == n ? 0 : i + 1;
         if (++steps > max_steps) return MatrixResult::kUnsure;
       }
       j = exit_q[i];  // P leaves Q, ∂Q enters P on Q's edge j
     } else {
       while (entry_p[j] < 0) {  // along ∂Q inside P
-        trace.emit(Q[j], false);
+        trace.emit(Q_local[j], false);
         j = j + 1 == m ? 0 : j + 1;
         if (++steps > max_steps) return MatrixResult::kUnsure;
       }
@@ -918,21 +953,25 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
   SoaPolygon p_soa, q_soa;
   const Box p_box = small ? to_soa(P, p_soa) : box_of(P), q_box = small ? to_soa(Q, q_soa) : box_of(Q);
   if (apart(p_box, q_box)) return out;
-  // The signs in the world frame (most candidate pairs end here, separated);
-  // the points of a pair that meets in the local one.
-  SignMasks masks;
-  const Signs signs = small ? sign_masks(P, Q, p_soa, q_soa, masks) : Signs::kUnsure;
-  if (signs == Signs::kSeparated) return out;
   const double size = std::min(p_box.extent(), q_box.extent());
   const Vec2 origin = local_origin(p_box, q_box);
   LocalVertices p_local, q_local;
-  const std::span<const Vec2> P_local = translated(P, origin, p_local), Q_local = translated(Q, origin, q_local);
-  Trace trace;
-  if (signs == Signs::kMeet && matrix_trace(P_local, Q_local, masks, trace) == MatrixResult::kTraced &&
-      finalize(trace, out, EdgeRefinement{P_local, Q_local}, size)) {
-    move_by(out, origin);
-    return out;
+  std::span<const Vec2> P_local, Q_local;
+  const auto local = [&] {
+    if (P_local.empty()) P_local = translated(P, origin, p_local), Q_local = translated(Q, origin, q_local);
+    return std::pair(P_local, Q_local);
+  };
+  if (small) {
+    Trace trace;
+    if (matrix_trace(P, Q, p_soa, q_soa, p_box, q_box, local, trace) == MatrixResult::kTraced) {
+      if (trace.count == 0) return out;  // empty: nothing to move
+      if (finalize(trace, out, EdgeRefinement{P_local, Q_local}, size)) {
+        move_by(out, origin);
+        return out;
+      }
+    }
   }
+  local();
   // Unsure signs (nearly degenerate contacts) or large polygons: the exact chase.
   if (facing_edges_separate(P_local, Q_local, std::max(p_box.extent(), q_box.extent()))) {
     clear(out);
