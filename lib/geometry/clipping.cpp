@@ -791,8 +791,11 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   // line come out bit for bit as the chase's (the fallback and the tests'
   // reference): from the facing edges, the chase's advance rule on the
   // signs above and the (filtered) turn of the two edges.
-  // (In the frame the chase runs in: the facing edges come from rounded means.)
-  const auto [P_local, Q_local] = local();
+  // In the frame the chase runs in: the facing edges come from rounded
+  // means. (Not a structured binding: the lambda below captures these, which
+  // Clang before 16 refuses for bindings.)
+  const std::pair<std::span<const Vec2>, std::span<const Vec2>> moved = local();
+  const std::span<const Vec2> P_local = moved.first, Q_local = moved.second;
   const Vec2 p_centre = vertex_mean(P_local), towards_q = vertex_mean(Q_local) - p_centre;
   int i = support(P_local, towards_q), j = support(Q_local, Vec2(-towards_q));
   for (int step = 0;; ++step) {
@@ -814,7 +817,8 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   const int first_i = i, first_j = j;
   bool on_p = (p_left_of_q_edge[j] >> i) & 1;  // P enters Q at the first crossing
   const auto emit_crossing = [&](bool enters_q) {
-    const Crossing x = crossing_point(P_local[i == 0 ? n - 1 : i - 1], P_local[i], Q_local[j == 0 ? m - 1 : j - 1], Q_local[j], 1, 1, 1, 1);
+    const Crossing x =
+        crossing_point(P_local[i == 0 ? n - 1 : i - 1], P_local[i], Q_local[j == 0 ? m - 1 : j - 1], Q_local[j], 1, 1, 1, 1);
     trace.emit(x.point, enters_q, false, Source::kEdgeCrossing, i, j);
   };
   emit_crossing(on_p);
