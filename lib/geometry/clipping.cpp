@@ -616,8 +616,8 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
 // The points and their boundary flags are those the chase traces, the same
 // crossings computed by the same function; only the first point of the cycle
 // may differ (area and centroid are summed about it: rounding-level changes).
-// Cost: at most 2nm filtered orientations without a data-dependent branch, then O(k)
-// for an overlap of k corners — against the chase's ≈ n + m advances, each
+// Cost: at most 2nm filtered orientations without a data-dependent branch,
+// then O(k) for an overlap of k corners — against the chase's ≈ n + m advances, each
 // with branches on the geometry that a predictor cannot learn. Hand-written
 // because CGAL's exact Boolean operations (the test oracle) cost microseconds
 // per pair and allocate, and neither Eigen nor FCL intersects polygons.
@@ -773,7 +773,8 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
     if (inside(p_box, q_box)) {
       p_inside = all_p;
       for (int j = 0; j < m; ++j) p_inside &= q_column(j);
-    } else if (inside(q_box, p_box)) {
+    }
+    if (inside(q_box, p_box)) {
       q_inside = all_q;
       for (int i = 0; i < n; ++i) q_inside &= p_column(i);
     }
