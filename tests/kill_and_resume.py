@@ -256,7 +256,10 @@ def main():
         time.sleep(0.005)
     replaced = p.poll() is None
     if replaced:
-        shutil.rmtree(gone / "checkpoints")
+        # Moved away in one step (a rename), not deleted file by file: the run
+        # may be writing its next checkpoint there, and rmtree then fails on
+        # a folder that is not empty any more.
+        os.rename(gone / "checkpoints", gone / "checkpoints.moved")
         (gone / "checkpoints").write_text("")
     _, err = p.communicate()
     check(not replaced or (p.returncode == 1 and f"{gone / 'checkpoints'}: cannot create the output folder" in err
