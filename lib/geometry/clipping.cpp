@@ -706,6 +706,29 @@ std::uint32_t edges_meeting(std::span<const Vec2> V, const Box& b) {
   return bits;
 }
 
+// The sign columns of one polygon's edges against the other's vertices
+// (left_mask), each computed when first asked for; `unsure` as left_mask's.
+class SignColumns {
+ public:
+  SignColumns(std::span<const Vec2> edges_of, const SoaPolygon& vertices_of, bool& unsure)
+      : V_(edges_of), vertices_(vertices_of), unsure_(unsure) {}
+  std::uint32_t operator()(int j) {
+    if (!((have_ >> j) & 1)) {
+      const int n = static_cast<int>(V_.size());
+      column_[static_cast<std::size_t>(j)] = left_mask(V_[j == 0 ? n - 1 : j - 1], V_[j], vertices_, unsure_);
+      have_ |= std::uint32_t{1} << j;
+    }
+    return column_[static_cast<std::size_t>(j)];
+  }
+
+ private:
+  std::span<const Vec2> V_;
+  const SoaPolygon& vertices_;
+  bool& unsure_;
+  std::array<std::uint32_t, kMatrixMax> column_;
+  std::uint32_t have_ = 0;
+};
+
 // Steps 1–4. The signs from P and Q (world frame), their coordinates as
 // arrays and their boxes; the points from the polygons `local()` returns
 // (the same ones moved, see local_origin), asked for only when the overlap
@@ -718,25 +741,11 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   trace.overflow = false;
   const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
   const std::uint32_t all_p = (std::uint32_t{1} << n) - 1, all_q = (std::uint32_t{1} << m) - 1;
-  // The signs, a column per edge when first needed: [j] which P vertices lie
-  // left of Q's edge j, [i] which Q vertices lie left of P's edge i.
-  std::array<std::uint32_t, kMatrixMax> p_left_of_q_edge, q_left_of_p_edge;
-  std::uint32_t have_q = 0, have_p = 0;
+  // The signs, a column per edge when first needed: q_column(j) which P
+  // vertices lie left of Q's edge j, p_column(i) which Q vertices lie left of
+  // P's edge i.
   bool unsure = false;
-  const auto q_column = [&](int j) {
-    if (!((have_q >> j) & 1)) {
-      p_left_of_q_edge[j] = left_mask(Q[j == 0 ? m - 1 : j - 1], Q[j], p_soa, unsure);
-      have_q |= std::uint32_t{1} << j;
-    }
-    return p_left_of_q_edge[j];
-  };
-  const auto p_column = [&](int i) {
-    if (!((have_p >> i) & 1)) {
-      q_left_of_p_edge[i] = left_mask(P[i == 0 ? n - 1 : i - 1], P[i], q_soa, unsure);
-      have_p |= std::uint32_t{1} << i;
-    }
-    return q_left_of_p_edge[i];
-  };
+  SignColumns q_column{Q, p_soa, unsure}, p_column{P, q_soa, unsure};
 
   // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
@@ -754,7 +763,7 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
     if (column == 0 && !unsure) return MatrixResult::kTraced;
     for (std::uint32_t f = flips(column, n) & p_edges; f != 0; f &= f - 1) {
       const int i = std::countr_zero(f);
-      if (!((flips(q_left_of_p_edge[i], m) >> j) & 1)) continue;
+      if (!((flips(p_column(i), m) >> j) & 1)) continue;
       ++crossings;
       if ((column >> i) & 1) {
         entry_p[j] = i;
@@ -816,7 +825,7 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
       j = j + 1 == m ? 0 : j + 1;
   }
   const int first_i = i, first_j = j;
-  bool on_p = (p_left_of_q_edge[j] >> i) & 1;  // P enters Q at the first crossing
+  bool on_p = (q_column(j) >> i) & 1;  // P enters Q at the first crossing
   const auto emit_crossing = [&](bool enters_q) {
     const Crossing x =
         crossing_point(P_local[i == 0 ? n - 1 : i - 1], P_local[i], Q_local[j == 0 ? m - 1 : j - 1], Q_local[j], 1, 1, 1, 1);

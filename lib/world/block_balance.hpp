@@ -1,6 +1,7 @@
 #pragma once
-// Which blocks of particles each thread takes in the pair loop: consecutive
-// runs of about equal measured cost.
+// Which blocks of particles each thread takes in the pair loop (and, so that
+// a particle stays on one core, in every loop over particles): consecutive
+// runs of about equal measured pair-loop cost.
 //
 // A static schedule gives each thread the same number of blocks, but blocks
 // cost what their pairs cost: on the Table-1 sample the main thread's half

@@ -191,7 +191,8 @@ template <class F>
 bool any_block(const BlockBalance& balance, bool threaded, std::size_t n, F&& f) {
   bool any = false;
   if (!threaded) {
-    for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks_of(n)); ++b) any = f(b) || any;
+    const auto blocks = static_cast<std::ptrdiff_t>(blocks_of(n));
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) any = f(b) || any;
     return any;
   }
 #pragma omp parallel reduction(|| : any)

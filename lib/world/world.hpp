@@ -209,7 +209,7 @@ class World {
   // slots are not visited. Empty (every wall visited) without walls or when
   // the flags were forgotten.
   std::vector<std::uint8_t> near_walls_;
-  std::array<double, 4> near_walls_offset_{};  // the walls' offsets they were found at
+  std::array<double, kWallCount> near_walls_offset_{};  // the walls' offsets they were found at
   void find_near_walls();
   bool walls_advanced() const;
   // Slot (k, w) out of reach: its state released, its flag cleared.
