@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "packing/sample.hpp"
@@ -20,7 +21,10 @@ namespace {
 // evaluations run on threads whatever the machine's load, later ones when
 // threads win (and as probes), so the two-thread run mixes both paths.
 // The walls are set a little inside the sample: the outer grains press on them.
-std::vector<Vec2> run(const std::string& law, int threads, int steps) {
+// stir: every grain starts at 1 % of a cell per step in its own direction,
+// so that the neighbour list is rebuilt inside the step (twice or more) (a
+// fixed step rebuilds on one thread inside its parallel region).
+std::vector<Vec2> run(const std::string& law, int threads, int steps, bool stir = false) {
   omp_set_num_threads(threads);
   Scene s;
   SampleSettings sample;
@@ -33,6 +37,12 @@ std::vector<Vec2> run(const std::string& law, int threads, int steps) {
   s.walls.position = enclosing_walls(scene_particles(s), -0.1);  // a tenth of a grain inside the outermost vertices
   World w = World::from_scene(s);
   EXPECT_GT(w.contacts().pairs().size(), 4096u) << "below the threshold: the test would run one thread";
+  if (stir)
+    for (std::size_t i = 0; i < w.particles().size(); ++i) {
+      const double phase = 2.399963 * static_cast<double>(i);  // the golden angle: no two alike
+      w.particles().velocity[i] = 0.01 * sample.cell_size / s.integrator.dt * Vec2(std::cos(phase), std::sin(phase));
+    }
+  const std::uint64_t builds = w.neighbour_builds();
   const double start = omp_get_wtime();
   for (int k = 0; k < steps; ++k) w.step();
   std::printf("%d thread(s): %.1f steps/s (%zu particles; informational, the machine is shared)\n", threads,
@@ -42,6 +52,9 @@ std::vector<Vec2> run(const std::string& law, int threads, int steps) {
   for (const ContactState& c : w.contacts().walls()) on_walls += c.touching;
   EXPECT_GT(touching, 1000);
   EXPECT_GE(on_walls, 4) << "each wall should touch the sample";
+  if (stir) {
+    EXPECT_GE(w.neighbour_builds() - builds, 2u);
+  }
   std::vector<Vec2> out = w.particles().position;
   for (std::size_t i = 0; i < w.particles().size(); ++i) out.emplace_back(w.particles().angle[i], w.particles().angular_velocity[i]);
   for (int k = 0; k < kWallCount; ++k) out.emplace_back(w.walls().position[k], w.walls().force[k]);
@@ -58,6 +71,14 @@ INSTANTIATE_TEST_SUITE_P(Laws, Threads, ::testing::Values("overlap_area", "spher
 
 TEST_P(Threads, OneAndTwoThreadsGiveTheSameBits) {
   const std::vector<Vec2> one = run(GetParam(), 1, 30), two = run(GetParam(), 2, 30);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST_P(Threads, RebuildsInsideTheStepGiveTheSameBits) {
+  const std::vector<Vec2> one = run(GetParam(), 1, 30, true), two = run(GetParam(), 2, 30, true);
   ASSERT_EQ(one.size(), two.size());
   std::size_t differ = 0;
   for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];

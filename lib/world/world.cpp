@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -214,19 +215,92 @@ constexpr auto kWallSlots = static_cast<std::size_t>(kWallCount);  // per partic
 
 void World::step() {
   if (!initialised_) initialise();
+  bool worst_found = false;  // fixed_step finds each block's worst particle in its own region
   if (CvodeIntegrator* solver = integrator_.adaptive()) {
     advance_adaptive(*solver);
   } else if (events_.enabled) {
     step_with_events();  // world/event_restart.cpp
   } else {
-    const bool moved = predict();
-    update_neighbours(moved);
-    compute_forces(integrator_.dt());
-    correct();
+    fixed_step();
+    worst_found = true;
   }
   ++steps_;
   time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
-  check_stability();
+  if (!worst_found) find_worst();
+  judge_stability();
+}
+
+// One step of a fixed-step scheme, its phases in order: predict (the walls,
+// then each thread its particles, their world-frame vertices and bodies) →
+// neighbours (a rebuild when some particle moved past half the skin; one
+// thread) → forces (pairs, walls, sums) → correct and the stability scan.
+// Threaded, the whole step is one parallel region: opening and closing one
+// costs ≈ 2–3 µs here, and with one per phase (four a step) law B at 400
+// grains was no faster on two threads than on one. Each thread keeps its run
+// of blocks (own_blocks) through every phase, so only two points need all of
+// them: the neighbour decision (every moved flag) and the end of the pair
+// loop (the sums read the other threads' pairs). The walls and the blocks'
+// sums follow on one thread, in block order, as in compute_forces.
+void World::fixed_step() {
+  const double dt = integrator_.dt();
+  const std::size_t n = particles_.size();
+  const bool may_thread =
+      static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
+  threaded_ = may_thread && thread_choice_.pick();
+  if (threaded_) pair_balance_.split(blocks_of(n), omp_get_max_threads());
+  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+  {
+    PhaseTimer timer(times_.predict);
+    predict_walls();
+  }
+  bodies_.resize(n);
+  worst_.resize(blocks_of(n));
+  std::atomic<bool> moved{false};
+  const auto phases = [&] {
+    const bool timed = omp_get_thread_num() == 0;
+    const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+    {
+      PhaseTimer timer(times_.predict, timed);
+      bool mine = false;
+      for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
+        mine = predict_block(b) || mine;
+        gather_block(b);
+      }
+      if (mine) moved.store(true, std::memory_order_relaxed);
+    }
+    {
+      PhaseTimer timer(times_.neighbours, timed);
+#pragma omp barrier
+#pragma omp single
+      {
+        update_neighbours(moved.load(std::memory_order_relaxed));
+        size_force_arrays();
+      }
+    }
+    {
+      PhaseTimer timer(times_.forces, timed);
+      force_loops(dt);
+    }
+    PhaseTimer timer(times_.correct, timed);
+    for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
+      correct_block(b);
+      find_worst_in(b);
+    }
+  };
+  if (threaded_) {
+#pragma omp parallel
+    phases();
+  } else {
+    phases();  // no region at all (see any_block)
+  }
+  if (may_thread)
+    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  {
+    PhaseTimer timer(times_.forces);
+    finish_forces(dt);
+  }
+  PhaseTimer timer(times_.correct);
+  correct_walls();
 }
 
 // An unstable step blows up geometrically: long before anything is NaN, some
@@ -234,28 +308,38 @@ void World::step() {
 // run does (contact forces act over overlaps ≪ the size, resolved by tens of
 // steps). So: every coordinate finite, and |v| Δt < 0.1 of the bounding
 // radius for every particle. O(N), no allocation.
-void World::check_stability() {
+void World::find_worst_in(std::ptrdiff_t b) {
   const Particles& P = particles_;
   const std::size_t n = P.size();
   const double dt = integrator_.dt(), dt2 = dt * dt;
-  worst_.resize(blocks_of(n));
-  any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
-    const auto [first, end] = block_range(b, n);
-    Worst w{n, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
-    for (std::size_t i = first; i < end; ++i) {
-      const double r = P.bounding_radius(i);
-      const double moved2 = P.velocity[i].squaredNorm() * dt2;
-      const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) &&
-                      std::isfinite(P.angle[i]) && std::isfinite(P.angular_velocity[i]) && std::isfinite(moved2);
-      if (!ok) {
-        w = {i, 0, false};
-        break;
-      }
-      if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true};
+  const auto [first, end] = block_range(b, n);
+  Worst w{n, 0.01, true};  // ratio2: (|v| Δt / R)², no root or division in the loop
+  for (std::size_t i = first; i < end; ++i) {
+    const double r = P.bounding_radius(i);
+    const double moved2 = P.velocity[i].squaredNorm() * dt2;
+    const bool ok = std::isfinite(P.position[i].x()) && std::isfinite(P.position[i].y()) &&
+                    std::isfinite(P.angle[i]) && std::isfinite(P.angular_velocity[i]) && std::isfinite(moved2);
+    if (!ok) {
+      w = {i, 0, false};
+      break;
     }
-    worst_[static_cast<std::size_t>(b)] = w;
+    if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true};
+  }
+  worst_[static_cast<std::size_t>(b)] = w;
+}
+
+void World::find_worst() {
+  worst_.resize(blocks_of(particles_.size()));
+  any_block(pair_balance_, threaded_, particles_.size(), [&](std::ptrdiff_t b) {
+    find_worst_in(b);
     return false;
   });
+}
+
+void World::judge_stability() const {
+  const Particles& P = particles_;
+  const std::size_t n = P.size();
+  const double dt = integrator_.dt();
   // The blocks in order: the first non-finite particle, else the first of
   // the fastest (as one loop over the particles finds).
   std::size_t worst = n;
@@ -291,21 +375,25 @@ void World::check_stability() {
 // force loops do, in the same blocks and static schedule: each thread
 // advances the particles whose forces it computes, so their state stays in
 // its core's cache from phase to phase.
+void World::predict_walls() {
+  if (!walls_) return;
+  held_wall_position_ = walls_->position;
+  integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
+}
+
+bool World::predict_block(std::ptrdiff_t b) {
+  const auto [first, end] = block_range(b, particles_.size());
+  integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity(),
+                      {2 * first, 2 * end});
+  integrator_.predict(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), {first, end});
+  particles_.update_world_vertices(first, end);
+  return verlet_.moved_too_far(particles_, first, end);
+}
+
 bool World::predict() {
   PhaseTimer timer(times_.predict);
-  if (walls_) {
-    held_wall_position_ = walls_->position;
-    integrator_.predict(Block::walls, walls_->positions(), walls_->velocities());
-  }
-  const std::size_t n = particles_.size();
-  return any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
-    const auto [first, end] = block_range(b, n);
-    integrator_.predict(Block::translation, particles_.translation(), particles_.translation_velocity(),
-                        {2 * first, 2 * end});
-    integrator_.predict(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), {first, end});
-    particles_.update_world_vertices(first, end);
-    return verlet_.moved_too_far(particles_, first, end);
-  });
+  predict_walls();
+  return any_block(pair_balance_, threaded_, particles_.size(), [&](std::ptrdiff_t b) { return predict_block(b); });
 }
 
 void World::update_neighbours(bool moved) {
@@ -381,14 +469,9 @@ Body World::body(std::size_t i) const {
           particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i)};
 }
 
-void World::gather_bodies() {
-  const std::size_t n = particles_.size();
-  const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
-  for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
-    const auto [first, end] = block_range(b, n);
-    for (std::size_t i = first; i < end; ++i) bodies_[i] = body(i);
-  }
-#pragma omp barrier
+void World::gather_block(std::ptrdiff_t b) {
+  const auto [first, end] = block_range(b, particles_.size());
+  for (std::size_t i = first; i < end; ++i) bodies_[i] = body(i);
 }
 
 WallBody World::wall_body(int w) const {
@@ -555,30 +638,26 @@ void World::sum_forces() {
 // the initial evaluation). Pairs, walls and the per-particle sums run on
 // threads when two measure faster than one (ThreadChoice); the blocks' energy
 // flows and wall forces are summed afterwards on one thread, in block order.
+// (A fixed step does the same inside its one region: fixed_step.)
 void World::compute_forces(double dt) {
   PhaseTimer timer(times_.forces);
+  const std::size_t n = particles_.size();
   const bool may_thread =
       static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
   threaded_ = may_thread && thread_choice_.pick();
-  if (threaded_) pair_balance_.split(blocks_of(particles_.size()), omp_get_max_threads());
+  if (threaded_) pair_balance_.split(blocks_of(n), omp_get_max_threads());
   // Timed only while both modes are possible: no clock read otherwise.
   const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-  pair_result_.resize(contacts_.pairs().size());
-  pair_flows_.resize(blocks_of(particles_.size()));
-  if (walls_) {
-    wall_result_.resize(particles_.size() * kWallSlots);
-    wall_active_.resize(particles_.size() * kWallSlots, 1);
-    wall_block_.resize(blocks_of(particles_.size()));
-  }
-  // One parallel region: the four loops share out their iterations inside
-  // it (orphaned `omp for`, each ending on a barrier); when not threaded
+  size_force_arrays();
+  bodies_.resize(n);
+  // One parallel region: the loops share out their blocks inside it, with a
+  // barrier wherever a thread reads another's results; when not threaded
   // they run on this thread with no region.
-  bodies_.resize(particles_.size());
   const auto loops = [&] {
-    gather_bodies();
-    std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
-    if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
-    sum_forces();
+    const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+    for (std::ptrdiff_t b = first_block; b < end_block; ++b) gather_block(b);
+#pragma omp barrier
+    force_loops(dt);
   };
   if (threaded_) {
 #pragma omp parallel
@@ -588,7 +667,32 @@ void World::compute_forces(double dt) {
   }
   if (may_thread)
     thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  finish_forces(dt);
+}
 
+// The per-slot and per-block arrays of the force loops, sized for this table.
+void World::size_force_arrays() {
+  const std::size_t n = particles_.size();
+  pair_result_.resize(contacts_.pairs().size());
+  pair_flows_.resize(blocks_of(n));
+  if (walls_) {
+    wall_result_.resize(n * kWallSlots);
+    wall_active_.resize(n * kWallSlots, 1);
+    wall_block_.resize(blocks_of(n));
+  }
+}
+
+// Every thread of a region (or the one thread): pairs, then its particles'
+// walls and sums (no barrier between these two: see wall_forces).
+void World::force_loops(double dt) {
+  std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
+  if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
+  sum_forces();
+}
+
+// On one thread after the loops: the blocks' flows and wall forces in block
+// order, the walls' applied loads, the ledger.
+void World::finish_forces(double dt) {
   EnergyFlows flows;
   for (const EnergyFlows& f : pair_flows_) add_flows(flows, f);
   if (walls_) {
@@ -611,27 +715,33 @@ void World::compute_forces(double dt) {
   ledger_.last = flows;
 }
 
+void World::correct_block(std::ptrdiff_t b) {
+  const auto [first, end] = block_range(b, particles_.size());
+  integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
+                      translation_acceleration_, {2 * first, 2 * end});
+  integrator_.correct(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), rotation_acceleration_,
+                      {first, end});
+}
+
+void World::correct_walls() {
+  if (!walls_) return;
+  integrator_.correct(Block::walls, walls_->positions(), walls_->velocities(), walls_->accelerations());
+  // Fixed walls stay where they were, with no motion left in their history.
+  for (int w = 0; w < kWallCount; ++w) {
+    if (!walls_->fixed[w]) continue;
+    walls_->position[w] = held_wall_position_[w];
+    walls_->velocity[w] = 0;
+    integrator_.clear(Block::walls, static_cast<std::size_t>(w));
+  }
+}
+
 void World::correct() {
   PhaseTimer timer(times_.correct);
-  const std::size_t n = particles_.size();
-  any_block(pair_balance_, threaded_, n, [&](std::ptrdiff_t b) {
-    const auto [first, end] = block_range(b, n);
-    integrator_.correct(Block::translation, particles_.translation(), particles_.translation_velocity(),
-                        translation_acceleration_, {2 * first, 2 * end});
-    integrator_.correct(Block::rotation, particles_.rotation(), particles_.rotation_velocity(), rotation_acceleration_,
-                        {first, end});
+  any_block(pair_balance_, threaded_, particles_.size(), [&](std::ptrdiff_t b) {
+    correct_block(b);
     return false;
   });
-  if (walls_) {
-    integrator_.correct(Block::walls, walls_->positions(), walls_->velocities(), walls_->accelerations());
-    // Fixed walls stay where they were, with no motion left in their history.
-    for (int w = 0; w < kWallCount; ++w) {
-      if (!walls_->fixed[w]) continue;
-      walls_->position[w] = held_wall_position_[w];
-      walls_->velocity[w] = 0;
-      integrator_.clear(Block::walls, static_cast<std::size_t>(w));
-    }
-  }
+  correct_walls();
 }
 
 }  // namespace sprat

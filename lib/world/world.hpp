@@ -124,14 +124,22 @@ class World {
   }
 
  private:
+  // One step of a fixed-step scheme, in one parallel region when threaded.
+  void fixed_step();
   // Returns whether some particle moved past the neighbour list's limit.
   bool predict();
+  void predict_walls();
+  bool predict_block(std::ptrdiff_t b);  // block b of particles (kBlock in world.cpp); moved too far?
   void update_neighbours() { update_neighbours(verlet_.moved_too_far(particles_, 0, particles_.size())); }
   void update_neighbours(bool moved);
   void rebuild_neighbours();
-  void check_stability();
-  // Per block of particles (check_stability): the first with a non-finite
-  // state, else the one that moved most (beyond the alarm); none: particle = N.
+  // The stability scan: each block's worst particle, then the verdict (throws
+  // InstabilityError).
+  void find_worst();
+  void find_worst_in(std::ptrdiff_t b);
+  void judge_stability() const;
+  // Per block of particles: the first with a non-finite state, else the one
+  // that moved most (beyond the alarm); none: particle = N.
   struct Worst {
     std::size_t particle = 0;
     double ratio2 = 0;
@@ -151,6 +159,9 @@ class World {
   bool state_changed_outside() const;
   bool springs_in_state() const;
   void compute_forces(double history_dt);
+  void size_force_arrays();
+  void force_loops(double history_dt);
+  void finish_forces(double history_dt);
   // Event restarts (world/event_restart.cpp).
   struct StructureKey {  // one contact point: pair (j = ~w for wall w), feature, branch
     std::uint32_t i, j, feature, branch;
@@ -163,6 +174,8 @@ class World {
   void integrate_across_events(std::vector<double>& y, double span);
   bool restart_history();
   void correct();
+  void correct_block(std::ptrdiff_t b);
+  void correct_walls();
   template <class Law>
   void pair_forces(const Law& law, double dt);
   template <class Law>
@@ -172,7 +185,7 @@ class World {
   // body(i) for every particle, built once per force evaluation: the pair
   // loop then reads one record per body (a body gathered from the particle
   // arrays twice per pair cost ≈ 14 % of a law-B step).
-  void gather_bodies();
+  void gather_block(std::ptrdiff_t b);
   std::vector<Body> bodies_;
   WallBody wall_body(int w) const;
 
