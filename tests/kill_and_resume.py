@@ -124,7 +124,12 @@ def reference_then_kill(sprat, scene, prepared, ref, vic, case, rng):
 def scene_file(work, name, law, scheme, every=1, rows=100, output=""):
     """output: more [output] keys (the table BASE ends with)."""
     path = work / f"{name}.toml"
-    cycles = 2 if scheme.startswith("cvode") else 3  # CVODE: ~20× the cost per step here
+    # CVODE: ~20× the cost per step here. The fixed-step runs last ≈ 0.4 s:
+    # with 3 cycles (≈ 0.1 s, ~0.03 s a cycle) a loaded machine's scheduling
+    # (the polling sleeps, the process start) could outlast the whole window
+    # between the first checkpoint and the end, six tries in a row (seen: 1
+    # of 15 runs, "killed with SIGKILL mid-run (code 0)").
+    cycles = 2 if scheme.startswith("cvode") else 10
     path.write_text(BASE.format(scheme=scheme, every=every, rows=rows, cycles=cycles, **LAWS[law]) + output)
     return path
 
