@@ -244,11 +244,6 @@ void World::step() {
 void World::fixed_step() {
   const double dt = integrator_.dt();
   const std::size_t n = particles_.size();
-  const bool may_thread =
-      static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
-  threaded_ = may_thread && thread_choice_.pick();
-  if (threaded_) pair_balance_.split(blocks_of(n), omp_get_max_threads());
-  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   {
     PhaseTimer timer(times_.predict);
     predict_walls();
@@ -273,7 +268,7 @@ void World::fixed_step() {
 #pragma omp barrier
 #pragma omp single
       {
-        update_neighbours(moved.load(std::memory_order_relaxed));
+        refresh_neighbours(moved.load(std::memory_order_relaxed));  // timed with the barrier, above
         size_force_arrays();
       }
     }
@@ -287,14 +282,7 @@ void World::fixed_step() {
       find_worst_in(b);
     }
   };
-  if (threaded_) {
-#pragma omp parallel
-    phases();
-  } else {
-    phases();  // no region at all (see any_block)
-  }
-  if (may_thread)
-    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  on_threads(phases);
   {
     PhaseTimer timer(times_.forces);
     finish_forces(dt);
@@ -372,9 +360,9 @@ void World::judge_stability() const {
 }
 
 // The particles' part of predict and correct runs on the threads when the
-// force loops do, in the same blocks and static schedule: each thread
-// advances the particles whose forces it computes, so their state stays in
-// its core's cache from phase to phase.
+// force loops do, in the same blocks (own_blocks): each thread advances the
+// particles whose forces it computes, so their state stays in its core's
+// cache from phase to phase.
 void World::predict_walls() {
   if (!walls_) return;
   held_wall_position_ = walls_->position;
@@ -398,6 +386,10 @@ bool World::predict() {
 
 void World::update_neighbours(bool moved) {
   PhaseTimer timer(times_.neighbours);
+  refresh_neighbours(moved);
+}
+
+void World::refresh_neighbours(bool moved) {
   if (verlet_.needs_rebuild(particles_, moved) || walls_advanced()) rebuild_neighbours();
 }
 
@@ -642,32 +634,38 @@ void World::sum_forces() {
 void World::compute_forces(double dt) {
   PhaseTimer timer(times_.forces);
   const std::size_t n = particles_.size();
-  const bool may_thread =
-      static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
-  threaded_ = may_thread && thread_choice_.pick();
-  if (threaded_) pair_balance_.split(blocks_of(n), omp_get_max_threads());
-  // Timed only while both modes are possible: no clock read otherwise.
-  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   size_force_arrays();
   bodies_.resize(n);
   // One parallel region: the loops share out their blocks inside it, with a
-  // barrier wherever a thread reads another's results; when not threaded
-  // they run on this thread with no region.
-  const auto loops = [&] {
+  // barrier wherever a thread reads another's results.
+  on_threads([&] {
     const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
     for (std::ptrdiff_t b = first_block; b < end_block; ++b) gather_block(b);
 #pragma omp barrier
     force_loops(dt);
-  };
+  });
+  finish_forces(dt);
+}
+
+// Runs `loops` on the threads of one parallel region when this call is
+// threaded (ThreadChoice, from kParallelPairs candidate pairs on), else on
+// this thread with no region at all (see any_block); times it for the choice
+// while both modes are possible (no clock read otherwise).
+template <class Loops>
+void World::on_threads(const Loops& loops) {
+  const bool may_thread =
+      static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
+  threaded_ = may_thread && thread_choice_.pick();
+  if (threaded_) pair_balance_.split(blocks_of(particles_.size()), omp_get_max_threads());
+  const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   if (threaded_) {
 #pragma omp parallel
     loops();
   } else {
-    loops();  // no region at all (see any_block)
+    loops();
   }
   if (may_thread)
     thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  finish_forces(dt);
 }
 
 // The per-slot and per-block arrays of the force loops, sized for this table.

@@ -126,12 +126,15 @@ class World {
  private:
   // One step of a fixed-step scheme, in one parallel region when threaded.
   void fixed_step();
+  template <class Loops>
+  void on_threads(const Loops& loops);
   // Returns whether some particle moved past the neighbour list's limit.
   bool predict();
   void predict_walls();
   bool predict_block(std::ptrdiff_t b);  // block b of particles (kBlock in world.cpp); moved too far?
   void update_neighbours() { update_neighbours(verlet_.moved_too_far(particles_, 0, particles_.size())); }
   void update_neighbours(bool moved);
+  void refresh_neighbours(bool moved);  // update_neighbours untimed
   void rebuild_neighbours();
   // The stability scan: each block's worst particle, then the verdict (throws
   // InstabilityError).
