@@ -69,18 +69,17 @@ class Threads : public ::testing::TestWithParam<std::string> {};
 
 INSTANTIATE_TEST_SUITE_P(Laws, Threads, ::testing::Values("overlap_area", "spheropolygon"));
 
-TEST_P(Threads, OneAndTwoThreadsGiveTheSameBits) {
-  const std::vector<Vec2> one = run(GetParam(), 1, 30), two = run(GetParam(), 2, 30);
+namespace {
+// The state after 30 steps on one thread and on two: the same bits.
+void expect_same_bits(const std::string& law, bool stir) {
+  const std::vector<Vec2> one = run(law, 1, 30, stir), two = run(law, 2, 30, stir);
   ASSERT_EQ(one.size(), two.size());
   std::size_t differ = 0;
   for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];
   EXPECT_EQ(differ, 0u);
 }
+}  // namespace
 
-TEST_P(Threads, RebuildsInsideTheStepGiveTheSameBits) {
-  const std::vector<Vec2> one = run(GetParam(), 1, 30, true), two = run(GetParam(), 2, 30, true);
-  ASSERT_EQ(one.size(), two.size());
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];
-  EXPECT_EQ(differ, 0u);
-}
+TEST_P(Threads, OneAndTwoThreadsGiveTheSameBits) { expect_same_bits(GetParam(), false); }
+
+TEST_P(Threads, RebuildsInsideTheStepGiveTheSameBits) { expect_same_bits(GetParam(), true); }

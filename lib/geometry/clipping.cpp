@@ -979,7 +979,8 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
     Trace trace;
     if (matrix_trace(P, Q, p_soa, q_soa, p_box, q_box, local, trace) == MatrixResult::kTraced) {
       if (trace.count == 0) return out;  // empty: nothing to move
-      if (finalize(trace, out, EdgeRefinement{P_local, Q_local}, size)) {
+      const auto moved = local();  // made by matrix_trace already (the overlap is not empty)
+      if (finalize(trace, out, EdgeRefinement{moved.first, moved.second}, size)) {
         move_by(out, origin);
         return out;
       }
