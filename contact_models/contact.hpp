@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <span>
 
+#include "geometry/clipping.hpp"
 #include "geometry/edge_frame.hpp"
 #include "geometry/vec.hpp"
 #include "system/contact_table.hpp"
@@ -26,6 +27,9 @@ struct Body {
   // (empty span, negative reach) has them computed per pair.
   std::span<const EdgeFrame> edges = {};
   double core_reach = -1;
+  // Cached per step by Particles (law A): the vertices as intersect_convex's
+  // coordinate arrays and box; null arrays: made per pair.
+  VertexLanes lanes = {};
 };
 
 // A wall: its material is the half-plane {x : inward·x ≤ offset}; it moves

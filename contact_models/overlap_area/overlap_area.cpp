@@ -22,7 +22,8 @@ Vec2 normal_from(const Overlap& o, const Vec2& from, const Vec2& to) {
 }  // namespace
 
 bool OverlapAreaNormal::geometry(const Body& i, const Body& j, ContactPoint& g) const {
-  const Overlap o = intersect_convex(i.vertices, j.vertices);
+  const Overlap o = i.lanes.x && j.lanes.x ? intersect_convex(i.vertices, j.vertices, i.lanes, j.lanes)
+                                           : intersect_convex(i.vertices, j.vertices);
   if (!(o.area > 0)) return false;
   g.overlap = o.area;
   g.point = o.centroid;

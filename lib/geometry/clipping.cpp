@@ -634,28 +634,15 @@ enum class MatrixResult : std::uint8_t { kTraced, kUnsure };
 using Lanes = double __attribute__((vector_size(16)));
 using LaneBits = std::int64_t __attribute__((vector_size(16)));
 
-// A polygon's coordinates as two arrays, padded to an even count with a copy
-// of the last vertex (its signs are certain when that vertex's are).
+// A polygon's coordinates as two arrays (VertexLanes: padded to an even
+// count with a copy of the last vertex, whose signs are certain when that
+// vertex's are).
 struct SoaPolygon {
-  alignas(16) std::array<double, kMatrixMax> x, y;
-  int count = 0;   // real vertices
-  int padded = 0;  // count rounded up to even
+  const double* x;
+  const double* y;
+  int count;   // real vertices
+  int padded;  // count rounded up to even
 };
-
-// Fills `s` and returns the bounding box (the same as box_of: min and max
-// are exact), in one pass.
-Box to_soa(std::span<const Vec2> V, SoaPolygon& s) {
-  s.count = static_cast<int>(V.size());
-  s.padded = (s.count + 1) & ~1;
-  double x_lo = V[0].x(), x_hi = x_lo, y_lo = V[0].y(), y_hi = y_lo;
-  for (int k = 0; k < s.padded; ++k) {
-    const Vec2& v = V[static_cast<std::size_t>(std::min(k, s.count - 1))];
-    s.x[static_cast<std::size_t>(k)] = v.x(), s.y[static_cast<std::size_t>(k)] = v.y();
-    x_lo = std::min(x_lo, v.x()), x_hi = std::max(x_hi, v.x());
-    y_lo = std::min(y_lo, v.y()), y_hi = std::max(y_hi, v.y());
-  }
-  return {Vec2(x_lo, y_lo), Vec2(x_hi, y_hi)};
-}
 
 inline Lanes load_lanes(const double* p) {
   Lanes v;
@@ -672,8 +659,8 @@ inline std::uint32_t left_mask(const Vec2& a1, const Vec2& a2, const SoaPolygon&
   const double ax = a1.x(), ay = a1.y();
   LaneBits bits = {0, 0}, weight = {1, 2}, certain = {-1, -1};
   for (int k = 0; k < B.padded; k += 2) {
-    const Lanes left = dx * (load_lanes(&B.y[static_cast<std::size_t>(k)]) - ay);
-    const Lanes right = dy * (load_lanes(&B.x[static_cast<std::size_t>(k)]) - ax);
+    const Lanes left = dx * (load_lanes(B.y + k) - ay);
+    const Lanes right = dy * (load_lanes(B.x + k) - ax);
     const Lanes det = left - right;
     const Lanes bound = kDetErrorBound * (abs_lanes(left) + abs_lanes(right));
     bits |= (det > bound) & weight;
@@ -960,12 +947,34 @@ Overlap intersect_convex_clip(std::span<const Vec2> P, std::span<const Vec2> Q) 
 
 }  // namespace detail
 
+VertexLanes make_vertex_lanes(std::span<const Vec2> V, double* x, double* y) {
+  const std::size_t n = V.size(), padded = lane_count(n);
+  double x_lo = V[0].x(), x_hi = x_lo, y_lo = V[0].y(), y_hi = y_lo;
+  for (std::size_t k = 0; k < padded; ++k) {
+    const Vec2& v = V[std::min(k, n - 1)];
+    x[k] = v.x(), y[k] = v.y();
+    x_lo = std::min(x_lo, v.x()), x_hi = std::max(x_hi, v.x());
+    y_lo = std::min(y_lo, v.y()), y_hi = std::max(y_hi, v.y());
+  }
+  return {x, y, Vec2(x_lo, y_lo), Vec2(x_hi, y_hi)};  // min and max are exact: the same box as box_of
+}
+
 Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
+  if (!sizes_supported(P.size(), Q.size())) return {};
+  if (P.size() > kMatrixMax || Q.size() > kMatrixMax) {  // no fast path: only the boxes are read
+    const Box p_box = box_of(P), q_box = box_of(Q);
+    return intersect_convex(P, Q, {nullptr, nullptr, p_box.lo, p_box.hi}, {nullptr, nullptr, q_box.lo, q_box.hi});
+  }
+  std::array<double, kMatrixMax> px, py, qx, qy;
+  return intersect_convex(P, Q, make_vertex_lanes(P, px.data(), py.data()), make_vertex_lanes(Q, qx.data(), qy.data()));
+}
+
+Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q, const VertexLanes& p_lanes,
+                         const VertexLanes& q_lanes) {
   Overlap out;
   if (!sizes_supported(P.size(), Q.size())) return out;
   const bool small = P.size() <= kMatrixMax && Q.size() <= kMatrixMax;
-  SoaPolygon p_soa, q_soa;
-  const Box p_box = small ? to_soa(P, p_soa) : box_of(P), q_box = small ? to_soa(Q, q_soa) : box_of(Q);
+  const Box p_box{p_lanes.lo, p_lanes.hi}, q_box{q_lanes.lo, q_lanes.hi};
   if (apart(p_box, q_box)) return out;
   const double size = std::min(p_box.extent(), q_box.extent());
   const Vec2 origin = local_origin(p_box, q_box);
@@ -976,6 +985,9 @@ Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q) {
     return std::pair(P_local, Q_local);
   };
   if (small) {
+    const int n = static_cast<int>(P.size()), m = static_cast<int>(Q.size());
+    const SoaPolygon p_soa{p_lanes.x, p_lanes.y, n, static_cast<int>(lane_count(P.size()))};
+    const SoaPolygon q_soa{q_lanes.x, q_lanes.y, m, static_cast<int>(lane_count(Q.size()))};
     Trace trace;
     if (matrix_trace(P, Q, p_soa, q_soa, p_box, q_box, local, trace) == MatrixResult::kTraced) {
       if (trace.count == 0) return out;  // empty: nothing to move

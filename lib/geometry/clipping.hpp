@@ -34,6 +34,7 @@
 // exact arithmetic to 1e-12 of the smaller polygon's area and size.
 // No heap, no exceptions, no state: safe to call from any thread.
 #include <array>
+#include <cstddef>
 #include <span>
 
 #include "geometry/vec.hpp"
@@ -64,6 +65,26 @@ struct Overlap {
 // P and Q: convex, CCW, world frame. Never throws; degenerate contacts
 // (touching vertex, shared edge) give area 0 or the exact thin overlap.
 Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q);
+
+// A polygon's vertices as two coordinate arrays and its bounding box: what
+// intersect_convex's fast path reads of each polygon. It builds them per
+// call; a caller that meets a polygon in several pairs (a grain in a packing
+// meets 6–8 candidates per step) builds them once with make_vertex_lanes and
+// passes them. x and y hold lane_count(n) values: the n coordinates, padded
+// to an even count with a copy of the last vertex.
+struct VertexLanes {
+  const double* x = nullptr;
+  const double* y = nullptr;
+  Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();  // bounding box of the vertices
+};
+constexpr std::size_t lane_count(std::size_t n) { return (n + 1) & ~std::size_t{1}; }
+// Fills x[0..lane_count(V.size())) and y[…] from V (non-empty); returns the
+// view with the box.
+VertexLanes make_vertex_lanes(std::span<const Vec2> V, double* x, double* y);
+// The same result, bit for bit, as intersect_convex(P, Q), with P's and Q's
+// lanes made by make_vertex_lanes from these vertices.
+Overlap intersect_convex(std::span<const Vec2> P, std::span<const Vec2> Q, const VertexLanes& p_lanes,
+                         const VertexLanes& q_lanes);
 
 // The paper's contact line C = C1C2 + C3C4 + C5C6 from the paired crossings;
 // n = (C_y, −C_x)/|C| then points from P into Q. Returns the zero vector when

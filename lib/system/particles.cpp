@@ -37,6 +37,9 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   core_reach_.push_back(reach);
   offset_.push_back(body_vertices_.size());
   world_vertices_.resize(body_vertices_.size());
+  lane_offset_.push_back(lane_offset_.back() + (sweep_radius > 0 ? 0 : lane_count(shape.vertices().size())));
+  lane_x_.resize(lane_offset_.back()), lane_y_.resize(lane_offset_.back());
+  box_.emplace_back();
   world_edges_.resize(body_vertices_.size());
   body_edges_.resize(body_vertices_.size());
   edge_frames(body_vertices(size() - 1), {body_edges_.data() + offset_[size() - 1], shape.vertices().size()});
@@ -58,8 +61,11 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
         world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
         world_edges_[k] = {rotate(body_edges_[k].tangent, c, s), body_edges_[k].length};
       }
-    } else {
+    } else {  // law A: the coordinate arrays and box of intersect_convex too
       for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
+      const VertexLanes lanes =
+          make_vertex_lanes(world_vertices(i), lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i]);
+      box_[i] = {lanes.lo, lanes.hi};
     }
   }
 }

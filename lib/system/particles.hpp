@@ -2,10 +2,12 @@
 // Particle state as a structure of arrays. Shapes are stored once, in the body
 // frame, in one flat vertex array; world-frame vertices are cached once per
 // step (after the predictor) so every pair that touches a particle reads them.
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "geometry/clipping.hpp"
 #include "geometry/edge_frame.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/spheropolygon.hpp"
@@ -56,6 +58,14 @@ class Particles {
     if (!(sweep_radius_[i] > 0)) return {};
     return {world_edges_.data() + offset_[i], edge_count(offset_[i + 1] - offset_[i])};
   }
+  // World-frame vertices as coordinate arrays with their box (law A's
+  // intersect_convex, geometry/clipping.hpp) as of the last
+  // update_world_vertices(); kept only for bare polygons (law B does not
+  // read them): a view with null arrays otherwise.
+  VertexLanes world_lanes(std::size_t i) const {
+    if (sweep_radius_[i] > 0) return {};
+    return {lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i], box_[i][0], box_[i][1]};
+  }
   // Largest distance of a core vertex from the position (rotation invariant).
   double core_reach(std::size_t i) const { return core_reach_[i]; }
   void update_world_vertices() { update_world_vertices(0, size()); }
@@ -87,6 +97,9 @@ class Particles {
   std::vector<std::size_t> offset_{0};
   std::vector<Vec2> body_vertices_, world_vertices_;
   std::vector<EdgeFrame> body_edges_, world_edges_;  // same offsets as the vertices
+  std::vector<std::size_t> lane_offset_{0};             // into lane_x_, lane_y_ (lane_count per particle)
+  std::vector<double> lane_x_, lane_y_;
+  std::vector<std::array<Vec2, 2>> box_;                // lo, hi of the world vertices (bare polygons)
   double max_bounding_radius_ = 0;
 };
 

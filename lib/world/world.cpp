@@ -458,7 +458,8 @@ bool World::walls_advanced() const {
 Body World::body(std::size_t i) const {
   return {particles_.world_vertices(i), particles_.position[i], particles_.angle[i], particles_.velocity[i],
           particles_.angular_velocity[i], particles_.mass(i), particles_.equal_area_radius(i),
-          particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i)};
+          particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i),
+          particles_.world_lanes(i)};
 }
 
 void World::gather_block(std::ptrdiff_t b) {
