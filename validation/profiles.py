@@ -7,6 +7,9 @@ each into a folder `DIR/cases/<name>/` with its scene file. Kinds:
 - `prepare`: `sprat prepare` of one model and seed (deposition, isotropic
   compression); its prepared sample is shared by every load case of that
   model and seed;
+  with `preparation_mu`, a variant prepared at that friction coefficient
+  that no load case uses (the coordination's sensitivity to the
+  preparation, which the paper does not describe);
 - `ratchet`: `sprat ratchet --sample` of one model, seed, amplitude Δσ/p0
   (0: the no-load baseline, the drift of γ_N the preparation leaves),
   period t0 (given as t0/t_s, t_s = √(m/k_n) with m = ρℓ², the mean grain
@@ -29,7 +32,7 @@ PAPER_T0_TS = 4000  # Table 1: t0 = 0.1 s, t_s = √(0.1 kg / 1.6e8 N/m) = 25 µ
 
 def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig06_t0, fig07_t0s, fig07_amplitude,
            fig07_seeds, cycles, rows_per_cycle, fit_from, fig05_models=None, baseline=True, dt_factors=(),
-           micro=False):
+           micro=False, preparation_mus=()):
     out = [{"kind": "pack", "seed": s, "cells": 20} for s in pack_seeds]
     used = set()
 
@@ -64,6 +67,8 @@ def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig0
                     "t0_ts": fig06_t0, "cycles": cycles, "dt": DT["lawA-cs"], "dt_factor": f,
                     "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": {"timestep"}})
     prepares = [{"kind": "prepare", "model": m, "seed": s, "cells": cells, "dt": DT[m]} for m, s in sorted(used)]
+    prepares += [dict(c, preparation_mu=mu, tags={"coordination"}) for mu in preparation_mus
+                 for c in prepares if c["seed"] == seeds[0] and c["model"] in models]
     for c in out:
         c.pop("key", None)
         c["base"] = base
@@ -80,7 +85,8 @@ def quick():
                   fig05=0.424, fig06_amplitudes=[0.01, 0.0707, 0.424], fig06_t0=400,
                   fig07_t0s=[100, 200, 400], fig07_amplitude=0.424, fig07_seeds=[1],
                   cycles=10, rows_per_cycle=80, fit_from=0.5,
-                  micro=True)  # Figs. 9–15 in CI: +2 % CPU for the cases, ≈ 11 CPU s for the figures
+                  micro=True,  # Figs. 9–15 in CI: +2 % CPU for the cases, ≈ 11 CPU s for the figures
+                  preparation_mus=[0.0])
 
 
 def full():
@@ -92,7 +98,8 @@ def full():
                   fig05=0.424, fig06_amplitudes=[0.001, 0.003, 0.01, 0.03, 0.1, 0.2, 0.424],
                   fig06_t0=PAPER_T0_TS, fig07_t0s=[250, 500, 1000, 2000, 4000], fig07_amplitude=0.424,
                   fig07_seeds=[1], cycles=100, rows_per_cycle=100, fit_from=0.5,
-                  fig05_models=["lawA-cs", "lawB-cs", "lawB-anch"], dt_factors=[0.05, 0.1, 0.15])
+                  fig05_models=["lawA-cs", "lawB-cs", "lawB-anch"], dt_factors=[0.05, 0.1, 0.15],
+                  preparation_mus=[0.0])
 
 
 PROFILES = {"quick": quick, "full": full}

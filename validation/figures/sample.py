@@ -70,7 +70,9 @@ def plot(cases, out_dir):
             edges.append(len(v))
             areas.append(_area(v) / cell ** 2)
     edges, areas = np.array(edges), np.array(areas)
-    preps = done(cases, kind="prepare")
+    finished = done(cases, kind="prepare")
+    preps = [c for c in finished if "preparation_mu" not in c.params]  # the ones the load cases start from
+    variants = [c for c in finished if "preparation_mu" in c.params]
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
     if len(edges):
         ks = np.arange(3, 11)
@@ -168,6 +170,17 @@ def plot(cases, out_dir):
                               "of a 400-grain sample (±0.1) and the count of borderline contacts. The grains at the "
                               "walls (36 % at 10 × 10, 19 % at 20 × 20) miss their wall contacts in z, so the "
                               "criterion uses the grains away from them", model=c.model, value=zb))
+    # -- the same preparation at another friction coefficient (the paper does not say which it used)
+    for c in variants:
+        pr, mu = c.prepared(), c.params["preparation_mu"]
+        base = next((b for b in preps if b.model == c.model and b.seed == c.seed), None)
+        than = (f"; prepared at the load cases' μ: {base.prepared()['coordination']:.2f}, Φ = "
+                f"{base.prepared()['phi']:.4f}" if base else "")
+        targets.append(Target("sample.coordination_preparation_mu",
+                              f"coordination after an isotropic compression at μ = {mu:g} (sensitivity)", INFO,
+                              f"{pr['coordination']:.2f} whole sample, Φ = {pr['phi']:.4f}{than}",
+                              "none: the paper does not say at which friction its samples were compressed; "
+                              "this shows how much z depends on it", "—", model=c.model, value=pr["coordination"]))
     # -- coordination during the cycles (section 4.2: it keeps its initial value)
     for m in sorted({c.model for c in preps}):
         dev, worst = [], None
