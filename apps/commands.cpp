@@ -79,9 +79,9 @@ void print_preparation(const PreparationReport& r) {
   const Measurement& m = r.final_state;
   std::cout << fmt::format(
       "prepared: {} steps ({:.4g} s simulated){}; p = {:.6g} N/m, q = {:.4g} N/m, Phi = {:.6g}, coordination = {:.4g}, "
-      "E_kin = {:.3g} J (threshold {:.3g} J)\n",
+      "E_kin = {:.3g} J (threshold {:.3g} J), {} grain(s) touching nothing stopped\n",
       r.steps, r.time, r.converged ? "" : " [kinetic energy did not fall below the threshold within max_time]", m.p, m.q,
-      m.phi, m.coordination, r.kinetic_energy, r.kinetic_threshold);
+      m.phi, m.coordination, r.kinetic_energy, r.kinetic_threshold, r.rattlers_stopped);
 }
 
 constexpr const char* kSeriesColumns[] = {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 #include "io/sample_file.hpp"
 #include "loading/protocol.hpp"
@@ -273,4 +274,57 @@ TEST(Experiment, PerturbationMovesEveryParticleByAtMostEpsilonEll) {
   }
   EXPECT_GT(moved, base.size() / 2);
   EXPECT_NE(a, c);
+}
+
+// A grain touching nothing keeps whatever velocity it has (no contact, no
+// damping); stop_rattlers sets it to zero and leaves the others alone. Three
+// unit squares: two overlapping, the third far from both and from the walls.
+TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
+  using namespace sprat;
+  const auto square = [](double x, double y, Vec2 v) {
+    ParticleSpec p;
+    p.vertices = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
+    p.velocity = v;
+    p.angular_velocity = 0.1;
+    return p;
+  };
+  Scene s;
+  s.particles = {square(0, 0, {1e-3, 0}), square(0.99, 0, {-1e-3, 0}), square(5, 5, {2e-3, 1e-3})};
+  s.walls.position = std::array<double, 4>{-10, 20, -10, 20};
+  s.gravity.enabled = false;
+  World w = World::from_scene(s);
+  w.step();
+  ASSERT_TRUE(w.contacts().pairs().size() >= 1);
+  EXPECT_EQ(stop_rattlers(w), 1);
+  const Particles& P = w.particles();
+  EXPECT_EQ(P.velocity[2], Vec2::Zero());
+  EXPECT_EQ(P.angular_velocity[2], 0.0);
+  for (std::size_t i : {0, 1}) {
+    EXPECT_NE(P.velocity[i], Vec2::Zero()) << i;
+    EXPECT_NE(P.angular_velocity[i], 0.0) << i;
+  }
+}
+
+// After the preparation no grain touching nothing is left moving, and the
+// report counts the ones it stopped (small.toml ends with one).
+TEST(Experiment, PreparationEndsWithTheFreeGrainsAtRest) {
+  using namespace sprat;
+  const Scene scene = load_scene((kData / "small.toml").string());
+  World w = World::from_scene(scene);
+  const PreparationReport r = prepare_sample(w, scene);
+  const Particles& P = w.particles();
+  std::vector<char> touches(P.size(), 0);
+  for (const PairContact& c : w.contacts().pairs())
+    if (c.state.touching) touches[c.i] = touches[c.j] = 1;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    for (int k = 0; k < 4; ++k) touches[i] |= w.contacts().wall(i, k).touching;
+  int free = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (touches[i]) continue;
+    ++free;
+    EXPECT_EQ(P.velocity[i], Vec2::Zero()) << i;
+    EXPECT_EQ(P.angular_velocity[i], 0.0) << i;
+  }
+  EXPECT_EQ(r.rattlers_stopped, free);
+  EXPECT_GE(free, 1) << "this sample ends with a free grain (so the check above is not vacuous)";
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -40,6 +41,26 @@ std::uint64_t run_until(World& world, std::uint64_t min_steps, std::uint64_t max
 std::uint64_t steps_for(double time, double dt) { return static_cast<std::uint64_t>(std::llround(time / dt)); }
 
 }  // namespace
+
+int stop_rattlers(World& world) {
+  Particles& P = world.particles();
+  const ContactTable& C = world.contacts();
+  std::vector<char> touches(P.size(), 0);
+  for (const PairContact& c : C.pairs())
+    if (c.state.touching) touches[c.i] = touches[c.j] = 1;
+  const auto walls = C.walls();
+  const std::size_t per_particle = P.size() ? walls.size() / P.size() : 0;  // wall(i, w) = walls[i · walls + w]
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].touching) touches[k / per_particle] = 1;
+  int stopped = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (touches[i]) continue;
+    P.velocity[i] = Vec2::Zero();
+    P.angular_velocity[i] = 0;
+    ++stopped;
+  }
+  return stopped;
+}
 
 double length_scale(const Scene& scene, const Particles& particles) {
   if (scene.particles.empty() && scene.sample) return scene.sample->cell_size;
@@ -85,6 +106,15 @@ PreparationReport prepare_sample(World& world, const Scene& scene, const Progres
   steps += run_until(world, kCheckEvery, max_relax, "relaxation", progress, nothing,
                      [&] { return rested_again = at_rest(); });
 
+  // 4. Grains touching nothing (rattlers) keep the velocity they had when the
+  // sample came to rest: no contact, no damping, no gravity any more to stop
+  // them. Within the kinetic-energy threshold that is up to mm/s (400 grains,
+  // law A: four free grains at 0.7–2.6 mm/s, the median grain 4e-7 m/s), and
+  // their free flight enters the RVE's displacement fit: the unloaded sample
+  // then shows a steady strain drift (γ 7e-5 in its first 10 cycles). They are
+  // stopped: touching nothing, they exert no force on anything, and the paper
+  // starts cycling when "the velocity of the polygons vanishes".
+  report.rattlers_stopped = stop_rattlers(world);
   report.steps = steps;
   report.time = world.time();
   report.kinetic_energy = P.kinetic_energy();

@@ -31,6 +31,7 @@ struct PreparationReport {
   double kinetic_energy = 0;
   double kinetic_threshold = 0;  // absolute, J
   bool converged = false;        // kinetic energy fell below the threshold in time
+  int rattlers_stopped = 0;       // grains touching nothing, their velocities set to zero at the end
   Measurement final_state;
 };
 
@@ -38,6 +39,10 @@ struct PreparationReport {
 // with gravity on, relaxation, gravity off, relaxation again. Leaves the walls
 // stress-controlled at p0.
 PreparationReport prepare_sample(World& world, const Scene& scene, const ProgressFn& progress = {});
+
+// Sets to zero the velocity and angular velocity of every grain that touches
+// no grain and no wall (as of the last force evaluation); returns how many.
+int stop_rattlers(World& world);
 
 // σ2 during cycling, t measured from the start of the first cycle:
 //   σ2(t) = p0 ∓ (Δσ/2)(1 − cos(π t / t0)), "−" for mode = "decrease".
