@@ -295,6 +295,7 @@ TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
   World w = World::from_scene(s);
   w.step();
   ASSERT_TRUE(w.contacts().pairs().size() >= 1);
+  EXPECT_EQ(touches_nothing(w), (std::vector<bool>{false, false, true}));
   EXPECT_EQ(stop_rattlers(w), 1);
   const Particles& P = w.particles();
   EXPECT_EQ(P.velocity[2], Vec2::Zero());
@@ -313,14 +314,10 @@ TEST(Experiment, PreparationEndsWithTheFreeGrainsAtRest) {
   World w = World::from_scene(scene);
   const PreparationReport r = prepare_sample(w, scene);
   const Particles& P = w.particles();
-  std::vector<char> touches(P.size(), 0);
-  for (const PairContact& c : w.contacts().pairs())
-    if (c.state.touching) touches[c.i] = touches[c.j] = 1;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    for (int k = 0; k < 4; ++k) touches[i] |= w.contacts().wall(i, k).touching;
+  const std::vector<bool> nothing = touches_nothing(w);
   int free = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    if (touches[i]) continue;
+    if (!nothing[i]) continue;
     ++free;
     EXPECT_EQ(P.velocity[i], Vec2::Zero()) << i;
     EXPECT_EQ(P.angular_velocity[i], 0.0) << i;

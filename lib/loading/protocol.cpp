@@ -42,19 +42,24 @@ std::uint64_t steps_for(double time, double dt) { return static_cast<std::uint64
 
 }  // namespace
 
+std::vector<bool> touches_nothing(const World& world) {
+  const std::size_t n = world.particles().size();
+  const ContactTable& C = world.contacts();
+  std::vector<bool> free(n, true);
+  for (const PairContact& c : C.pairs())
+    if (c.state.touching) free[c.i] = free[c.j] = false;
+  const auto walls = C.walls();  // wall(i, w) = walls[i · walls per particle + w]
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].touching) free[k / (walls.size() / n)] = false;
+  return free;
+}
+
 int stop_rattlers(World& world) {
   Particles& P = world.particles();
-  const ContactTable& C = world.contacts();
-  std::vector<char> touches(P.size(), 0);
-  for (const PairContact& c : C.pairs())
-    if (c.state.touching) touches[c.i] = touches[c.j] = 1;
-  const auto walls = C.walls();
-  const std::size_t per_particle = P.size() ? walls.size() / P.size() : 0;  // wall(i, w) = walls[i · walls + w]
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    if (walls[k].touching) touches[k / per_particle] = 1;
+  const std::vector<bool> free = touches_nothing(world);
   int stopped = 0;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    if (touches[i]) continue;
+    if (!free[i]) continue;
     P.velocity[i] = Vec2::Zero();
     P.angular_velocity[i] = 0;
     ++stopped;

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "io/checkpoint.hpp"
 #include "measure/measurements.hpp"
@@ -40,8 +41,9 @@ struct PreparationReport {
 // stress-controlled at p0.
 PreparationReport prepare_sample(World& world, const Scene& scene, const ProgressFn& progress = {});
 
-// Sets to zero the velocity and angular velocity of every grain that touches
-// no grain and no wall (as of the last force evaluation); returns how many.
+// Per grain: it touches no grain and no wall (as of the last force evaluation).
+std::vector<bool> touches_nothing(const World& world);
+// Sets to zero the velocity and angular velocity of those grains; returns how many.
 int stop_rattlers(World& world);
 
 // σ2 during cycling, t measured from the start of the first cycle:
