@@ -14,6 +14,7 @@
 #include "shapes.hpp"
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -250,13 +251,22 @@ CycleRun one_cycle(const std::string& scheme, double dt, double rtol, std::uint6
 
 // γ after the cycle at h, h/2 and h/4 (CVODE: the event interval, with
 // rtol, rtol/10, rtol/100). Each scheme's error estimate at h/4 is
-// Richardson's with its observed order p = log2(|γ1 − γ2| / |γ2 − γ4|):
-// E = |γ2 − γ4| / (2^p − 1). Asserted: every scheme converges (the
-// differences shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤ E_a + E_b.
+// Richardson's, E = |γ2 − γ4| / (2^p − 1), with the observed order
+// p = log2(|γ1 − γ2| / |γ2 − γ4|) but not above 1: every scheme meets the
+// Coulomb cap and the contact onsets once per step (CVODE once per event
+// interval), an O(h) error, and an observed order above it is a three-point
+// accident that shrinks E below the error left. (Measured, cycling the
+// reloaded sample without a start kick: cvode_adams 6.000219e-3 6.001099e-3
+// 6.001485e-3, observed p 1.19, E 3.0e-7 for its distance 3.2e-7 to the
+// fixed-step schemes' 6.001804e-3; with p = 1, E 3.9e-7. The event interval,
+// not rtol, sets CVODE's error: rtol 1e-7 at h = Δt gave 6.000163e-3 against
+// 6.000219e-3 at 1e-6.) Asserted: every scheme converges (the differences
+// shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤ E_a + E_b.
 // Richardson holds only where the error is a smooth power of the step, and
 // the two families get there at different steps:
 //  * CVODE from its event interval h = Δt = 2.5 µs (rtol 1e-6), e.g.
-//    cvode_adams 6.090051e-3 6.091068e-3 6.091475e-3, p 1.32, E 2.7e-7;
+//    cvode_adams 6.090051e-3 6.091068e-3 6.091475e-3, p 1.32, E 2.7e-7 (an
+//    earlier sample, as below);
 //  * the fixed-step schemes (the Coulomb cap and contact onsets act once per
 //    step) only below ≈ Δt/8. Above it their γ moves in steps — flat over a
 //    halving where no slip changes, then a jump — so the last difference can
@@ -286,7 +296,7 @@ TEST(CvodeCycle, EverySchemeGivesTheSameGammaWithinItsErrorEstimate) {
     const double d12 = std::abs(r1.gamma - r2.gamma), d24 = std::abs(r2.gamma - r4.gamma);
     c.order = std::log2(d12 / d24);
     c.gamma = r4.gamma;
-    c.error = d24 / (std::pow(2.0, c.order) - 1);
+    c.error = d24 / (std::pow(2.0, std::min(c.order, 1.0)) - 1);
     std::printf("%-12s γ %.9e %.9e %.9e  observed order %.2f  E %.2e  (%.2f s / %.2f s / %.2f s)\n", c.scheme.c_str(),
                 r1.gamma, r2.gamma, r4.gamma, c.order, c.error, r1.seconds, r2.seconds, r4.seconds);
     EXPECT_LT(d24, d12) << c.scheme << " does not converge";

@@ -174,6 +174,45 @@ TEST(Experiment, PreparedSampleReloadsItsState) {
   EXPECT_GT(springs, 10) << "a prepared frictional packing holds springs";
 }
 
+// Cycling a sample reloaded from its file starts as cycling on from the
+// preparation in memory: no kick from the loading's change of gravity and wall
+// stress (a reloaded world's integrator history began with the scene's gravity
+// and unstressed walls; carried into the first step, it left the walls and
+// grains moving at 2,000 times the rest threshold on the Table-1 sample).
+TEST(Experiment, CyclingAReloadedSampleStartsAsInMemory) {
+  using namespace sprat;
+  Scene scene = load_scene((kData / "small.toml").string());
+  scene.loading.amplitude = 0;  // unloaded: any motion is the start's
+  scene.loading.cycles = 1;
+  // Relaxed far below the usual threshold: the grains' and walls' own
+  // vibrations are then 1e-11–1e-8 J, and a kick (1e-5 J) stands out.
+  scene.preparation.kinetic_threshold = 1e-10;
+  scene.preparation.max_time = 0.3;
+  World in_memory = World::from_scene(scene);
+  const PreparationReport prep = prepare_sample(in_memory, scene);
+  ASSERT_TRUE(prep.converged);
+  World reloaded = World::from_scene(with_sample(scene, parse_scene(write_scene(snapshot_scene(scene, in_memory)), "prepared.toml")));
+  struct Samples : CycleObserver {
+    std::vector<Measurement> m;
+    void sample(const Measurement& x) override { m.push_back(x); }
+  } a, b;
+  run_cycles(in_memory, scene, a);
+  run_cycles(reloaded, scene, b);
+  ASSERT_EQ(a.m.size(), b.m.size());
+  ASSERT_GE(a.m.size(), 3u);
+  for (std::size_t k = 0; k < a.m.size(); ++k) {
+    SCOPED_TRACE("sample " + std::to_string(k));
+    // The two start from the same state up to the file's rounding (1e-13 ℓ)
+    // and the body frames' angle; their vibrations at 1e-11–1e-8 J then part
+    // by up to 20 % over the cycle. Within a factor 2 of each other, then.
+    const double slack = 1e-4 * prep.kinetic_threshold;
+    EXPECT_LT(b.m[k].kinetic_energy, 2 * a.m[k].kinetic_energy + slack);
+    EXPECT_GT(b.m[k].kinetic_energy, 0.5 * a.m[k].kinetic_energy - slack);
+    EXPECT_LT(b.m[k].energy.wall_kinetic, 2 * a.m[k].energy.wall_kinetic + slack);
+    EXPECT_NEAR(b.m[k].p, a.m[k].p, 1e-4 * scene.loading.p0);
+  }
+}
+
 // `sprat compare` runs each model on its own grains and tabulates them.
 TEST(Experiment, CompareWritesOneRowPerModel) {
   const fs::path d = fresh_dir("compare");
@@ -296,7 +335,13 @@ TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
   w.step();
   ASSERT_TRUE(w.contacts().pairs().size() >= 1);
   EXPECT_EQ(touches_nothing(w), (std::vector<bool>{false, false, true}));
+  // The rest criterion counts the two grains in contact, not the free one.
+  const double in_contact = w.particles().kinetic_energy(0) + w.particles().kinetic_energy(1);
+  EXPECT_GT(w.particles().kinetic_energy(2), 0.0);
+  EXPECT_EQ(kinetic_energy_in_contact(w), in_contact);
+  EXPECT_LT(kinetic_energy_in_contact(w), w.particles().kinetic_energy());
   EXPECT_EQ(stop_rattlers(w), 1);
+  EXPECT_EQ(kinetic_energy_in_contact(w), in_contact);  // stopping the free grain changes nothing of it
   const Particles& P = w.particles();
   EXPECT_EQ(P.velocity[2], Vec2::Zero());
   EXPECT_EQ(P.angular_velocity[2], 0.0);

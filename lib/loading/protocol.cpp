@@ -67,6 +67,15 @@ int stop_rattlers(World& world) {
   return stopped;
 }
 
+double kinetic_energy_in_contact(const World& world) {
+  const Particles& P = world.particles();
+  const std::vector<bool> free = touches_nothing(world);
+  double e = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (!free[i]) e += P.kinetic_energy(i);
+  return e;
+}
+
 double length_scale(const Scene& scene, const Particles& particles) {
   if (scene.particles.empty() && scene.sample) return scene.sample->cell_size;
   return std::sqrt(particles.total_area() / static_cast<double>(std::max<std::size_t>(1, particles.size())));
@@ -82,7 +91,12 @@ PreparationReport prepare_sample(World& world, const Scene& scene, const Progres
   const double mean_area = P.total_area() / static_cast<double>(P.size());
   PreparationReport report;
   report.kinetic_threshold = s.kinetic_threshold * static_cast<double>(P.size()) * p0 * mean_area;
-  const auto at_rest = [&] { return P.kinetic_energy() < report.kinetic_threshold; };
+  // At rest: the grains that touch something. A free grain (rattler) keeps
+  // whatever velocity it has, nothing damps it, and it alone could hold the
+  // sample "moving" until max_time (law B, quick profile: 1.7e-13 J left in
+  // the packing once the free grains were stopped, against the threshold
+  // 1.6e-7 J); step 4 stops the free grains instead.
+  const auto at_rest = [&] { return kinetic_energy_in_contact(world) < report.kinetic_threshold; };
   const auto nothing = [](std::uint64_t) {};
   const Vec2 g = scene.gravity.enabled ? scene.gravity.g : Vec2::Zero();
   const std::uint64_t max_relax = steps_for(s.max_time, dt);
@@ -184,6 +198,14 @@ class CyclicRun {
     W.hold_all(false);
     world_.set_gravity(Vec2::Zero());
     W.set_stress(l.p0, l.p0);
+    // The integrator's history restarts from the forces of this state. A
+    // world built from a prepared-sample file started its history with the
+    // scene's gravity and unstressed walls (World::from_scene); a Gear
+    // predictor carrying that acceleration for one step leaves ≈ 0.3 a·Δt of
+    // velocity behind it (the wall at p0 = 160 kPa: E_walls 1.2e-5 J and the
+    // grains' E_kin 1.2e-4 J after 800 steps, 2,000 times the rest threshold,
+    // against 7e-10 J and 6e-8 J cycling on from the preparation in memory).
+    world_.initialise();
     step_start_ = world_.steps();
     ledger_start_ = energy_ledger(world_);
     cycle_ledger_ = energy_ledger(world_).since(ledger_start_);
