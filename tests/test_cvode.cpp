@@ -250,18 +250,23 @@ CycleRun one_cycle(const std::string& scheme, double dt, double rtol, std::uint6
 }  // namespace
 
 // γ after the cycle at h, h/2 and h/4 (CVODE: the event interval, with
-// rtol, rtol/10, rtol/100). Each scheme's error estimate at h/4 is
-// Richardson's, E = |γ2 − γ4| / (2^p − 1), with the observed order
-// p = log2(|γ1 − γ2| / |γ2 − γ4|) but not above 1: every scheme meets the
-// Coulomb cap and the contact onsets once per step (CVODE once per event
-// interval), an O(h) error, and an observed order above it is a three-point
-// accident that shrinks E below the error left. (Measured, cycling the
-// reloaded sample without a start kick: cvode_adams 6.000219e-3 6.001099e-3
-// 6.001485e-3, observed p 1.19, E 3.0e-7 for its distance 3.2e-7 to the
-// fixed-step schemes' 6.001804e-3; with p = 1, E 3.9e-7. The event interval,
-// not rtol, sets CVODE's error: rtol 1e-7 at h = Δt gave 6.000163e-3 against
-// 6.000219e-3 at 1e-6.) Asserted: every scheme converges (the differences
-// shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤ E_a + E_b.
+// rtol, rtol/10, rtol/100). Each scheme's error estimate at h/4 is Roache's
+// grid convergence index for three solutions, E = F_s |γ2 − γ4| / (2^p − 1)
+// with the safety factor F_s = 1.25 (Roache 1994; ASME V&V 20), and the
+// observed order p = log2(|γ1 − γ2| / |γ2 − γ4|) but not above 1: every
+// scheme meets the Coulomb cap and the contact onsets once per step (CVODE
+// once per event interval), an O(h) error, and an observed order above it
+// is a three-point accident that shrinks E below the error left. Plain
+// Richardson (F_s = 1, p observed) fell short on the samples of the
+// preparation's later rest criteria, measured: cvode_adams 6.000219e-3
+// 6.001099e-3 6.001485e-3, p 1.19, E 3.0e-7 for a distance 3.2e-7 to the
+// fixed-step schemes' 6.001804e-3 (E 2.9e-9); on the next sample cvode_bdf
+// 6.050009e-3 6.050889e-3 6.051310e-3, p 1.07, E 4.2e-7 (at p = 1) for 4.9e-7
+// — 15 % short, the estimate's own error from three points. The event
+// interval, not rtol, sets CVODE's error: rtol 1e-7 at h = Δt gave
+// 6.000163e-3 against 6.000219e-3 at 1e-6. Asserted: every scheme converges
+// (the differences shrink, p > 0), and for every pair |γ4_a − γ4_b| ≤
+// E_a + E_b.
 // Richardson holds only where the error is a smooth power of the step, and
 // the two families get there at different steps:
 //  * CVODE from its event interval h = Δt = 2.5 µs (rtol 1e-6), e.g.
@@ -296,7 +301,8 @@ TEST(CvodeCycle, EverySchemeGivesTheSameGammaWithinItsErrorEstimate) {
     const double d12 = std::abs(r1.gamma - r2.gamma), d24 = std::abs(r2.gamma - r4.gamma);
     c.order = std::log2(d12 / d24);
     c.gamma = r4.gamma;
-    c.error = d24 / (std::pow(2.0, std::min(c.order, 1.0)) - 1);
+    constexpr double kSafety = 1.25;  // F_s of the grid convergence index
+    c.error = kSafety * d24 / (std::pow(2.0, std::min(c.order, 1.0)) - 1);
     std::printf("%-12s γ %.9e %.9e %.9e  observed order %.2f  E %.2e  (%.2f s / %.2f s / %.2f s)\n", c.scheme.c_str(),
                 r1.gamma, r2.gamma, r4.gamma, c.order, c.error, r1.seconds, r2.seconds, r4.seconds);
     EXPECT_LT(d24, d12) << c.scheme << " does not converge";

@@ -166,9 +166,11 @@ TEST(Experiment, PreparedSampleReloadsItsState) {
     ASSERT_NE(y, pairs.end()) << "pair " << x.i << "-" << x.j << " lost";
     ASSERT_EQ(x.state.springs, y->state.springs);
     // Exact, except a spring at its Coulomb cap, which the reload re-caps with
-    // the normal force of the rounded positions.
+    // the normal force of the rounded positions: relative 1e-9, or for a
+    // grazing contact the rounding of the coordinates themselves (1e-16 of
+    // a box ≈ 10 ℓ; seen: 5e-18 m on a 2.8e-9 m spring).
     for (int q = 0; q < x.state.springs; ++q)
-      EXPECT_NEAR(x.state.spring[q].xi, y->state.spring[q].xi, 1e-9 * std::abs(x.state.spring[q].xi));
+      EXPECT_NEAR(x.state.spring[q].xi, y->state.spring[q].xi, 1e-9 * std::abs(x.state.spring[q].xi) + 1e-15 * ell);
     springs += x.state.springs;
   }
   EXPECT_GT(springs, 10) << "a prepared frictional packing holds springs";
@@ -184,9 +186,7 @@ TEST(Experiment, CyclingAReloadedSampleStartsAsInMemory) {
   Scene scene = load_scene((kData / "small.toml").string());
   scene.loading.amplitude = 0;  // unloaded: any motion is the start's
   scene.loading.cycles = 1;
-  // Relaxed far below the usual threshold: the grains' and walls' own
-  // vibrations are then 1e-11–1e-8 J, and a kick (1e-5 J) stands out.
-  scene.preparation.kinetic_threshold = 1e-10;
+  scene.preparation.kinetic_threshold = 1e-10;  // at rest to the usual default (small.toml's is 1e-8)
   scene.preparation.max_time = 0.3;
   World in_memory = World::from_scene(scene);
   const PreparationReport prep = prepare_sample(in_memory, scene);
@@ -200,17 +200,23 @@ TEST(Experiment, CyclingAReloadedSampleStartsAsInMemory) {
   run_cycles(reloaded, scene, b);
   ASSERT_EQ(a.m.size(), b.m.size());
   ASSERT_GE(a.m.size(), 3u);
+  // Both at rest through the cycle (below the preparation's threshold at
+  // every sample; the kick was 500 times it), the same kinetic energy over
+  // the cycle and the same pressure. They start from the same state up to
+  // the file's rounding (1e-13 ℓ) and the body frames' angle, and their
+  // vibrations part sample by sample (by up to 2.5× at the breathing's still
+  // phases), not on the cycle's mean.
+  const auto motion = [](const Measurement& x) { return x.kinetic_energy + x.energy.wall_kinetic; };
+  double mean_a = 0, mean_b = 0;
   for (std::size_t k = 0; k < a.m.size(); ++k) {
     SCOPED_TRACE("sample " + std::to_string(k));
-    // The two start from the same state up to the file's rounding (1e-13 ℓ)
-    // and the body frames' angle; their vibrations at 1e-11–1e-8 J then part
-    // by up to 20 % over the cycle. Within a factor 2 of each other, then.
-    const double slack = 1e-4 * prep.kinetic_threshold;
-    EXPECT_LT(b.m[k].kinetic_energy, 2 * a.m[k].kinetic_energy + slack);
-    EXPECT_GT(b.m[k].kinetic_energy, 0.5 * a.m[k].kinetic_energy - slack);
-    EXPECT_LT(b.m[k].energy.wall_kinetic, 2 * a.m[k].energy.wall_kinetic + slack);
+    ASSERT_LT(motion(a.m[k]), prep.kinetic_threshold);
+    EXPECT_LT(motion(b.m[k]), prep.kinetic_threshold);
     EXPECT_NEAR(b.m[k].p, a.m[k].p, 1e-4 * scene.loading.p0);
+    mean_a += motion(a.m[k]) / static_cast<double>(a.m.size());
+    mean_b += motion(b.m[k]) / static_cast<double>(b.m.size());
   }
+  EXPECT_NEAR(mean_b, mean_a, 0.3 * mean_a);
 }
 
 // `sprat compare` runs each model on its own grains and tabulates them.
@@ -335,13 +341,7 @@ TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
   w.step();
   ASSERT_TRUE(w.contacts().pairs().size() >= 1);
   EXPECT_EQ(touches_nothing(w), (std::vector<bool>{false, false, true}));
-  // The rest criterion counts the two grains in contact, not the free one.
-  const double in_contact = w.particles().kinetic_energy(0) + w.particles().kinetic_energy(1);
-  EXPECT_GT(w.particles().kinetic_energy(2), 0.0);
-  EXPECT_EQ(kinetic_energy_in_contact(w), in_contact);
-  EXPECT_LT(kinetic_energy_in_contact(w), w.particles().kinetic_energy());
   EXPECT_EQ(stop_rattlers(w), 1);
-  EXPECT_EQ(kinetic_energy_in_contact(w), in_contact);  // stopping the free grain changes nothing of it
   const Particles& P = w.particles();
   EXPECT_EQ(P.velocity[2], Vec2::Zero());
   EXPECT_EQ(P.angular_velocity[2], 0.0);

@@ -67,15 +67,6 @@ int stop_rattlers(World& world) {
   return stopped;
 }
 
-double kinetic_energy_in_contact(const World& world) {
-  const Particles& P = world.particles();
-  const std::vector<bool> free = touches_nothing(world);
-  double e = 0;
-  for (std::size_t i = 0; i < P.size(); ++i)
-    if (!free[i]) e += P.kinetic_energy(i);
-  return e;
-}
-
 double length_scale(const Scene& scene, const Particles& particles) {
   if (scene.particles.empty() && scene.sample) return scene.sample->cell_size;
   return std::sqrt(particles.total_area() / static_cast<double>(std::max<std::size_t>(1, particles.size())));
@@ -91,12 +82,20 @@ PreparationReport prepare_sample(World& world, const Scene& scene, const Progres
   const double mean_area = P.total_area() / static_cast<double>(P.size());
   PreparationReport report;
   report.kinetic_threshold = s.kinetic_threshold * static_cast<double>(P.size()) * p0 * mean_area;
-  // At rest: the grains that touch something. A free grain (rattler) keeps
-  // whatever velocity it has, nothing damps it, and it alone could hold the
-  // sample "moving" until max_time (law B, quick profile: 1.7e-13 J left in
-  // the packing once the free grains were stopped, against the threshold
-  // 1.6e-7 J); step 4 stops the free grains instead.
-  const auto at_rest = [&] { return kinetic_energy_in_contact(world) < report.kinetic_threshold; };
+  // At rest: the kinetic energy of the grains and the walls stays below the
+  // threshold at every step since the last check. One reading per check is
+  // not enough: packing and walls breathe with a period of a few hundred
+  // steps, and checks 200 steps apart can meet the same still phase each
+  // time (small.toml: "at rest" below 7.8e-8 J, then 6e-7 J 200 steps into
+  // the cycling).
+  double peak = 0;  // since the last check
+  const auto motion = [&] { return P.kinetic_energy() + W.kinetic_energy(); };
+  const auto track = [&] { peak = std::max(peak, motion()); };
+  const auto at_rest = [&] {
+    const bool below = std::max(peak, motion()) < report.kinetic_threshold;
+    peak = 0;
+    return below;
+  };
   const auto nothing = [](std::uint64_t) {};
   const Vec2 g = scene.gravity.enabled ? scene.gravity.g : Vec2::Zero();
   const std::uint64_t max_relax = steps_for(s.max_time, dt);
@@ -116,22 +115,30 @@ PreparationReport prepare_sample(World& world, const Scene& scene, const Progres
       [&](std::uint64_t k) {
         const double sigma = p0 * std::min(1.0, static_cast<double>(k + 1) / static_cast<double>(ramp));
         W.set_stress(sigma, sigma);
+        track();
       },
       [&] { return rested = at_rest(); });
-  // 3. Gravity off, relax again.
+  // 3. Gravity off, relax again. A grain caged by its neighbours but held by
+  // none (a rattler) bounces from wall to wall of its cage, damped only in
+  // the moments it touches: left alone it is still at 0.1–0.3 mm/s when the
+  // packing has come to rest, and the RVE's strain fit reads its flight as
+  // a steady drift of the unloaded sample (Table-1 law A, at rest to 1e-11:
+  // γ +1.1e-5 per cycle from two such grains, the median grain moving
+  // 2.5e-12 m per cycle). At every check the grains touching nothing are
+  // stopped, so a rattler comes to rest in its cage.
   world.set_gravity(Vec2::Zero());
   W.set_stress(p0, p0);
   bool rested_again = false;
-  steps += run_until(world, kCheckEvery, max_relax, "relaxation", progress, nothing,
-                     [&] { return rested_again = at_rest(); });
+  peak = 0;
+  steps += run_until(world, kCheckEvery, max_relax, "relaxation", progress, [&](std::uint64_t) { track(); }, [&] {
+    stop_rattlers(world);
+    return rested_again = at_rest();
+  });
 
-  // 4. Grains touching nothing (rattlers) keep the velocity they had when the
-  // sample came to rest: no contact, no damping, no gravity any more to stop
-  // them. Within the kinetic-energy threshold that is up to mm/s (400 grains,
-  // law A: four free grains at 0.7–2.6 mm/s, the median grain 4e-7 m/s), and
-  // their free flight enters the RVE's displacement fit: the unloaded sample
-  // then shows a steady strain drift (γ 7e-5 in its first 10 cycles). They are
-  // stopped: touching nothing, they exert no force on anything, and the paper
+  // 4. And once more at the end: within the kinetic-energy threshold free
+  // grains can fly at mm/s (400 grains, law A: four at 0.7–2.6 mm/s, the
+  // median grain 4e-7 m/s; the unloaded sample's γ then drifted 7e-5 in 10
+  // cycles). Touching nothing, they exert no force on anything, and the paper
   // starts cycling when "the velocity of the polygons vanishes".
   report.rattlers_stopped = stop_rattlers(world);
   report.steps = steps;

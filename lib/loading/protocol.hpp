@@ -45,9 +45,6 @@ PreparationReport prepare_sample(World& world, const Scene& scene, const Progres
 std::vector<bool> touches_nothing(const World& world);
 // Sets to zero the velocity and angular velocity of those grains; returns how many.
 int stop_rattlers(World& world);
-// Kinetic energy of the grains that touch a grain or a wall (J): the
-// preparation's rest criterion.
-double kinetic_energy_in_contact(const World& world);
 
 // σ2 during cycling, t measured from the start of the first cycle:
 //   σ2(t) = p0 ∓ (Δσ/2)(1 − cos(π t / t0)), "−" for mode = "decrease".

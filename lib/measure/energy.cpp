@@ -22,10 +22,7 @@ EnergyLedger energy_ledger(const World& world) {
     e.rotational += 0.5 * P.inertia(i) * P.angular_velocity[i] * P.angular_velocity[i];
     e.gravity -= P.mass(i) * world.gravity().dot(P.position[i]);
   }
-  if (world.has_walls()) {
-    const Walls& W = world.walls();
-    for (int w = 0; w < kWallCount; ++w) e.wall_kinetic += 0.5 * W.mass() * W.velocity[w] * W.velocity[w];
-  }
+  if (world.has_walls()) e.wall_kinetic = world.walls().kinetic_energy();
   e.normal = world.normal_has_potential() ? acc.last.normal_energy : -acc.normal_work;
   e.tangential = acc.last.tangential_energy;
   e.wall_work = acc.wall_work;

@@ -20,6 +20,12 @@ Vec2 Walls::inward_normal(int w) {
   }
 }
 
+double Walls::kinetic_energy() const {
+  double e = 0;
+  for (int w = 0; w < kWallCount; ++w) e += 0.5 * mass_ * velocity[w] * velocity[w];
+  return e;
+}
+
 double Walls::offset(int w) const {
   // inward·x ≤ offset is the wall's material: x ≤ left, x ≥ right, ...
   return w == kLeft || w == kBottom ? position[w] : -position[w];

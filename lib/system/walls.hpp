@@ -31,6 +31,7 @@ class Walls {
   double width() const { return position[kRight] - position[kLeft]; }
   double height() const { return position[kTop] - position[kBottom]; }
   double box_area() const { return width() * height(); }
+  double kinetic_energy() const;  // of the four walls, J
   Vec2 centre() const;
 
   // Inward unit normal of wall w (pointing into the box); the wall's material
