@@ -70,13 +70,10 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
   }
 }
 
-double Particles::kinetic_energy(std::size_t i) const {
-  return 0.5 * (mass_[i] * velocity[i].squaredNorm() + inertia_[i] * angular_velocity[i] * angular_velocity[i]);
-}
-
 double Particles::kinetic_energy() const {
   double e = 0;
-  for (std::size_t i = 0; i < size(); ++i) e += kinetic_energy(i);
+  for (std::size_t i = 0; i < size(); ++i)
+    e += 0.5 * (mass_[i] * velocity[i].squaredNorm() + inertia_[i] * angular_velocity[i] * angular_velocity[i]);
   return e;
 }
 

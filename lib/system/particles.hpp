@@ -83,8 +83,7 @@ class Particles {
   void restore(CheckpointReader& in);
   std::uint64_t shape_fingerprint() const;
 
-  double kinetic_energy() const;               // translation and rotation, J
-  double kinetic_energy(std::size_t i) const;  // of particle i
+  double kinetic_energy() const;
   double total_area() const;
   double min_mass() const;
   double mean_mass() const;
