@@ -351,6 +351,39 @@ TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
   }
 }
 
+// The strain fit follows the grains that touch something when cycling
+// starts: an affine displacement of a 2 × 2 block of touching squares is
+// recovered exactly, whatever a free grain beside it does.
+TEST(Experiment, StrainFitLeavesOutTheGrainsTouchingNothing) {
+  using namespace sprat;
+  const auto square = [](double x, double y) {
+    ParticleSpec p;
+    p.vertices = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
+    return p;
+  };
+  Scene s;
+  s.particles = {square(0, 0), square(0.99, 0), square(0, 0.99), square(0.99, 0.99), square(4, 4)};
+  s.walls.position = std::array<double, 4>{-10, 20, -10, 20};
+  s.gravity.enabled = false;
+  World w = World::from_scene(s);
+  w.step();
+  const StrainReference ref = make_strain_reference(w, 100.0);
+  EXPECT_EQ(ref.rve, (std::vector<std::size_t>{0, 1, 2, 3}));
+  // x stretched by 1e-3, y compressed by 1e-3: ε2 = −1e-3, ε1 = +1e-3, γ = 2e-3.
+  Particles& P = w.particles();
+  for (std::size_t i = 0; i < 4; ++i)
+    P.position[i] = ref.position[i] + Vec2(1e-3 * ref.position[i].x(), -1e-3 * ref.position[i].y());
+  P.position[4] += Vec2(0.5, -0.3);  // the free grain wanders off
+  const Measurement m = measure(w, ref);
+  EXPECT_NEAR(m.gamma, 2e-3, 1e-12);
+  EXPECT_NEAR(m.eps_v, 0.0, 1e-12);
+  EXPECT_NEAR(m.omega, 0.0, 1e-12);
+  // With the free grain in the fit the same motion reads otherwise.
+  StrainReference with_free = ref;
+  with_free.rve.push_back(4);
+  EXPECT_GT(std::abs(measure(w, with_free).gamma - 2e-3), 1e-3);
+}
+
 // After the preparation no grain touching nothing is left moving, and the
 // report counts the ones it stopped (small.toml ends with one).
 TEST(Experiment, PreparationEndsWithTheFreeGrainsAtRest) {

@@ -42,18 +42,6 @@ std::uint64_t steps_for(double time, double dt) { return static_cast<std::uint64
 
 }  // namespace
 
-std::vector<bool> touches_nothing(const World& world) {
-  const std::size_t n = world.particles().size();
-  const ContactTable& C = world.contacts();
-  std::vector<bool> free(n, true);
-  for (const PairContact& c : C.pairs())
-    if (c.state.touching) free[c.i] = free[c.j] = false;
-  const auto walls = C.walls();  // wall(i, w) = walls[i · walls per particle + w]
-  for (std::size_t k = 0; k < walls.size(); ++k)
-    if (walls[k].touching) free[k / (walls.size() / n)] = false;
-  return free;
-}
-
 int stop_rattlers(World& world) {
   Particles& P = world.particles();
   const std::vector<bool> free = touches_nothing(world);

@@ -41,8 +41,7 @@ struct PreparationReport {
 // stress-controlled at p0.
 PreparationReport prepare_sample(World& world, const Scene& scene, const ProgressFn& progress = {});
 
-// Per grain: it touches no grain and no wall (as of the last force evaluation).
-std::vector<bool> touches_nothing(const World& world);
+// (touches_nothing, which grains are free: measure/measurements.hpp.)
 // Sets to zero the velocity and angular velocity of those grains; returns how many.
 int stop_rattlers(World& world);
 

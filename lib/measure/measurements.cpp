@@ -4,6 +4,18 @@
 
 namespace sprat {
 
+std::vector<bool> touches_nothing(const World& world) {
+  const std::size_t n = world.particles().size();
+  const ContactTable& C = world.contacts();
+  std::vector<bool> free(n, true);
+  for (const PairContact& c : C.pairs())
+    if (c.state.touching) free[c.i] = free[c.j] = false;
+  const auto walls = C.walls();  // wall(i, w) = walls[i · walls per particle + w]
+  for (std::size_t k = 0; k < walls.size(); ++k)
+    if (walls[k].touching) free[k / (walls.size() / n)] = false;
+  return free;
+}
+
 StrainReference make_strain_reference(const World& world, double rve_radius) {
   const Particles& P = world.particles();
   StrainReference ref;
@@ -15,8 +27,9 @@ StrainReference make_strain_reference(const World& world, double rve_radius) {
     for (const Vec2& x : P.position) centre += x;
     centre /= static_cast<double>(std::max<std::size_t>(1, P.size()));
   }
+  const std::vector<bool> free = touches_nothing(world);
   for (std::size_t i = 0; i < P.size(); ++i)
-    if ((P.position[i] - centre).norm() < rve_radius) ref.rve.push_back(i);
+    if (!free[i] && (P.position[i] - centre).norm() < rve_radius) ref.rve.push_back(i);
   return ref;
 }
 

@@ -8,7 +8,8 @@
 //   p = (σ1 + σ2)/2, q = (σ1 − σ2)/2.
 // - strain from the displacement gradient F (∂u_a/∂X_b) that best fits, by
 //   area-weighted least squares, the displacements of the RVE particles (centres
-//   within rve_radius of the assembly centre in the reference state):
+//   within rve_radius of the assembly centre in the reference state, touching
+//   a grain or a wall there):
 //   ε = −sym F (compression positive), ε1 = ε_yy, ε2 = ε_xx, γ = ε1 − ε2,
 //   ε_v = ε1 + ε2, ω = (F_xy − F_yx)/2.
 // - Φ = (V_p − V_0)/V_b with V_0 the summed overlap areas (particle–particle
@@ -27,6 +28,16 @@ struct StrainReference {
   std::vector<std::size_t> rve;    // indices of the RVE particles
 };
 
+// Per grain: it touches no grain and no wall (as of the last force evaluation).
+std::vector<bool> touches_nothing(const World& world);
+
+// The RVE: the grains whose centres lie within rve_radius of the assembly's
+// centre and that touch something now. A grain touching nothing (a rattler
+// in its cage) carries no load, and whatever it does later is not the
+// skeleton's deformation: a few rattlers knocked about by the cycles move
+// 100–250 times the median grain and, in the fit, add ±5e-6 per cycle to γ
+// (Table-1 law A at 0.424 p0, cycles 11–20: R² of γ_N 0.75 with the 18
+// stopped rattlers, 0.94 without, rate 2.9e-6 → 1.7e-6).
 StrainReference make_strain_reference(const World& world, double rve_radius);
 
 struct Measurement {
