@@ -180,7 +180,8 @@ TEST(Experiment, PreparedSampleReloadsItsState) {
 // preparation in memory: no kick from the loading's change of gravity and wall
 // stress (a reloaded world's integrator history began with the scene's gravity
 // and unstressed walls; carried into the first step, it left the walls and
-// grains moving at 2,000 times the rest threshold on the Table-1 sample).
+// grains moving at 190 times the rest threshold on the Table-1 sample, with
+// 2,000 times the kinetic energy of cycling on in memory).
 TEST(Experiment, CyclingAReloadedSampleStartsAsInMemory) {
   using namespace sprat;
   Scene scene = load_scene((kData / "small.toml").string());

@@ -198,7 +198,7 @@ class CyclicRun {
     // scene's gravity and unstressed walls (World::from_scene); a Gear
     // predictor carrying that acceleration for one step leaves a velocity of
     // order a·Δt behind it (the wall at p0 = 160 kPa: E_walls 1.2e-5 J and the
-    // grains' E_kin 1.2e-4 J after 800 steps, 2,000 times the rest threshold,
+    // grains' E_kin 1.2e-4 J after 800 steps, 190 times the rest threshold,
     // against 7e-10 J and 6e-8 J cycling on from the preparation in memory).
     world_.initialise();
     step_start_ = world_.steps();
