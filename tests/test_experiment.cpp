@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "io/sample_file.hpp"
@@ -23,7 +25,7 @@ const std::string kSprat = SPRAT_BINARY;
 const fs::path kData = SPRAT_TEST_DATA_DIR;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sprat_test_" + name + "_" + std::to_string(::getpid()));
+  fs::path d = fs::temp_directory_path() / ("sprat_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -63,6 +65,24 @@ std::vector<std::vector<double>> read_csv(const fs::path& p) {
     rows.push_back(row);
   }
   return rows;
+}
+
+// A unit square with its lower-left corner at (x, y).
+sprat::ParticleSpec unit_square(double x, double y, const sprat::Vec2& v = sprat::Vec2::Zero(), double omega = 0) {
+  sprat::ParticleSpec p;
+  p.vertices = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
+  p.velocity = v;
+  p.angular_velocity = omega;
+  return p;
+}
+
+// These grains in a wide box of walls (−10 … 20 both ways), no gravity.
+sprat::Scene boxed(std::vector<sprat::ParticleSpec> particles) {
+  sprat::Scene s;
+  s.particles = std::move(particles);
+  s.walls.position = std::array<double, 4>{-10, 20, -10, 20};
+  s.gravity.enabled = false;
+  return s;
 }
 
 }  // namespace
@@ -327,20 +347,10 @@ TEST(Experiment, PerturbationMovesEveryParticleByAtMostEpsilonEll) {
 // unit squares: two overlapping, the third far from both and from the walls.
 TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
   using namespace sprat;
-  const auto square = [](double x, double y, Vec2 v) {
-    ParticleSpec p;
-    p.vertices = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
-    p.velocity = v;
-    p.angular_velocity = 0.1;
-    return p;
-  };
-  Scene s;
-  s.particles = {square(0, 0, {1e-3, 0}), square(0.99, 0, {-1e-3, 0}), square(5, 5, {2e-3, 1e-3})};
-  s.walls.position = std::array<double, 4>{-10, 20, -10, 20};
-  s.gravity.enabled = false;
-  World w = World::from_scene(s);
+  World w = World::from_scene(boxed({unit_square(0, 0, {1e-3, 0}, 0.1), unit_square(0.99, 0, {-1e-3, 0}, 0.1),
+                                     unit_square(5, 5, {2e-3, 1e-3}, 0.1)}));
   w.step();
-  ASSERT_TRUE(w.contacts().pairs().size() >= 1);
+  ASSERT_FALSE(w.contacts().pairs().empty());
   EXPECT_EQ(touches_nothing(w), (std::vector<bool>{false, false, true}));
   EXPECT_EQ(stop_rattlers(w), 1);
   const Particles& P = w.particles();
@@ -357,16 +367,8 @@ TEST(Experiment, StopRattlersStopsOnlyTheGrainsTouchingNothing) {
 // recovered exactly, whatever a free grain beside it does.
 TEST(Experiment, StrainFitLeavesOutTheGrainsTouchingNothing) {
   using namespace sprat;
-  const auto square = [](double x, double y) {
-    ParticleSpec p;
-    p.vertices = {{x, y}, {x + 1, y}, {x + 1, y + 1}, {x, y + 1}};
-    return p;
-  };
-  Scene s;
-  s.particles = {square(0, 0), square(0.99, 0), square(0, 0.99), square(0.99, 0.99), square(4, 4)};
-  s.walls.position = std::array<double, 4>{-10, 20, -10, 20};
-  s.gravity.enabled = false;
-  World w = World::from_scene(s);
+  World w = World::from_scene(
+      boxed({unit_square(0, 0), unit_square(0.99, 0), unit_square(0, 0.99), unit_square(0.99, 0.99), unit_square(4, 4)}));
   w.step();
   const StrainReference ref = make_strain_reference(w, 100.0);
   EXPECT_EQ(ref.rve, (std::vector<std::size_t>{0, 1, 2, 3}));

@@ -9,7 +9,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "io/checkpoint.hpp"
 #include "measure/measurements.hpp"
@@ -41,8 +40,8 @@ struct PreparationReport {
 // stress-controlled at p0.
 PreparationReport prepare_sample(World& world, const Scene& scene, const ProgressFn& progress = {});
 
-// (touches_nothing, which grains are free: measure/measurements.hpp.)
-// Sets to zero the velocity and angular velocity of those grains; returns how many.
+// Sets to zero the velocity and angular velocity of the grains touching
+// nothing (touches_nothing, measure/measurements.hpp); returns how many.
 int stop_rattlers(World& world);
 
 // σ2 during cycling, t measured from the start of the first cycle:
