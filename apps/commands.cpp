@@ -232,6 +232,10 @@ int resume(const Options& o) {
   const StopOnSignal stop;
   if (!o.quiet) std::cout << "resuming from " << checkpoint.path().string() << "\n";
   const std::optional<int> cycles = o.cycles >= 0 ? std::optional<int>(o.cycles) : std::nullopt;
+  if (cycles && *cycles != scene.loading.cycles) {  // the folder's scene says how long the run is now
+    scene.loading.cycles = *cycles;
+    write_text_file((dir / "scene.toml").string(), write_scene(scene, conventions(scene)));
+  }
   resume_cycles(world, scene, observers, checkpoint, cycles, progress_line(o.progress), checkpoint_settings(scene, dir));
   end_progress_line(o.progress);
   if (out->rows().empty())

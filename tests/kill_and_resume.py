@@ -175,6 +175,16 @@ def main():
     for sub in ("micro", "vtk"):
         ok, n, differing = same_tree(ref, vic, sub)
         check(ok, f"micro + vtk: the resumed run's {sub}/ files byte-identical ({n} files; differing: {differing})")
+    # A finished shorter run extended (`--resume DIR --cycles N`) is the longer run, and its scene says so.
+    short = a.work / "short_A_micro"
+    r = run(sprat, "ratchet", str(scene), "--sample", str(prepared), "--out", str(short), "--cycles", "4", "--quiet")
+    check(r.returncode == 0, f"micro + vtk: 4-cycle run {r.stderr.strip()}")
+    r = run(sprat, "ratchet", "--resume", str(short), "--cycles", "10", "--quiet")
+    same = all(same_tree(ref, short, sub)[0] for sub in ("micro", "vtk"))
+    says = "\ncycles = 10\n" in (short / "scene.toml").read_text()
+    check(r.returncode == 0 and same_output(ref, short) and same and says,
+          f"4 cycles extended to 10: identical output to 10 cycles run at once, scene.toml cycles = 10 ({says}) "
+          f"{r.stderr.strip()}")
     # SIGINT early (mostly in cycle 1, while every pair's trajectory is still buffered): the
     # checkpoint written on the signal holds that buffer.
     code, err, killed = kill_fresh_run(cmd, (0, 0.3 * duration), rng, vic, signal.SIGINT)
