@@ -51,6 +51,9 @@ class VerletList {
   // moved_too_far over all particles, found by the caller (threads check
   // their own blocks).
   bool needs_rebuild(const Particles& p, bool moved);
+  // needs_rebuild(p, false) for a list built for p: only counted.
+  bool built_for(const Particles& p) const { return reference_.size() == p.size(); }
+  void count_check() { ++checks_; }
   // Whether some particle of [first, end) moved past the limit since the last
   // build (false before the first build: needs_rebuild knows that case).
   bool moved_too_far(const Particles& p, std::size_t first, std::size_t end) const;
