@@ -265,13 +265,18 @@ void World::fixed_step() {
     }
     {
       PhaseTimer timer(times_.neighbours, timed);
-#pragma omp barrier
       // Mostly nothing to rebuild: then no thread waits at a `single`'s
       // closing barrier (one Table-1 cycle on two threads 5–8 % faster without
-      // it). Every thread reads the same values here, so all take the same
-      // branch.
+      // it). All threads must take the same branch: what the rebuild changes
+      // (the list, the walls' reference, the table) is read before the
+      // barrier, where nobody writes it; the moved flags after it. (A table
+      // rebuilt between steps, e.g. by new neighbour settings, still needs
+      // its force arrays sized.)
+      const bool stale = !verlet_.built_for(particles_) || walls_advanced() ||
+                         pair_result_.size() != contacts_.pairs().size();
+#pragma omp barrier
       const bool was_moved = moved.load(std::memory_order_relaxed);
-      if (was_moved || !verlet_.built_for(particles_) || walls_advanced()) {
+      if (stale || was_moved) {
 #pragma omp single
         {
           refresh_neighbours(was_moved);  // timed with the barrier, above
