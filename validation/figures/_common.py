@@ -77,9 +77,14 @@ def save(fig, out_dir: str, name: str) -> list[str]:
 
 
 def read_csv(path: str) -> dict[str, np.ndarray]:
-    """Columns of a numeric CSV file as float arrays (empty arrays when the file has no rows)."""
+    """Columns of a numeric CSV file as float arrays (empty arrays when the file has no rows). A last
+    line without its newline is left out: an interrupted run's file may end in a row cut short (sprat
+    cuts it back to the checkpoint on resuming)."""
     with open(path) as f:
-        rows = list(csv.reader(f))
+        text = f.read()
+    if not text.endswith("\n"):
+        text = text[:text.rfind("\n") + 1]
+    rows = list(csv.reader(text.splitlines()))
     if not rows:
         return {}
     head, body = rows[0], rows[1:]

@@ -45,7 +45,7 @@ def snapshots(case) -> list[int]:
     ns = []
     for p in glob.glob(os.path.join(case.micro_dir, "cycle_*_contacts.csv")):
         m = re.search(r"cycle_(\d+)_contacts\.csv$", p)
-        if m:
+        if m and int(m.group(1)) <= case.params["cycles"]:  # a view of a longer run's first cycles: theirs
             ns.append(int(m.group(1)))
     return sorted(ns)
 
