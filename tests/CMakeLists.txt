@@ -57,6 +57,10 @@ if(SPRAT_DEBIAN_PYTHON)
            COMMAND ${SPRAT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/vtk_readback.py $<TARGET_FILE:sprat>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/small.toml ${CMAKE_CURRENT_BINARY_DIR}/vtk_readback)
   set_tests_properties(vtk_readback PROPERTIES SKIP_RETURN_CODE 77)
+  # The report's cross-case rates share one window of cycles (synthetic cases, seconds).
+  add_test(NAME report_windows
+           COMMAND ${SPRAT_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_windows.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/report_windows)
 endif()
 
 # The paper-figure validation runner's quick profile (validation/run via

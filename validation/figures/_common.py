@@ -126,19 +126,40 @@ def fit_line(x, y) -> Fit:
     return Fit(slope, intercept, se, r2, n, (x[0], x[-1]))
 
 
-def rate_fit(case, column: str = "gamma_N") -> Fit:
-    """The least-squares slope of a cycles.csv column over the case's fit
-    window: the cycles N > fit_from · cycles (fit_from = 0.5: the last half,
-    as `sprat compare`)."""
+def cycles_run(case) -> int:
+    """The number of complete cycles in the case's cycles.csv (0 when it has none)."""
+    c = case.cycles()
+    return int(c["N"][-1]) if c and len(c.get("N", [])) else 0
+
+
+def common_cycles(cases) -> int:
+    """The cycles every one of the cases has: rates compared across cases are fitted over the same cycles
+    (a 100-cycle case's last half beside a 20-cycle case's would set a later window beside a transient)."""
+    n = [cycles_run(c) for c in cases]
+    n = [x for x in n if x > 0]
+    return min(n) if n else 0
+
+
+def rate_fit(case, column: str = "gamma_N", cycles: int = 0) -> Fit:
+    """The least-squares slope of a cycles.csv column over the fit window: the cycles fit_from · M < N ≤ M
+    (fit_from = 0.5: the last half, as `sprat compare`), M = `cycles` when given (a window shared with other
+    cases, see common_cycles), else the case's own number of cycles."""
     c = case.cycles()
     if not c or len(c.get("N", [])) < 2:
         return Fit()
     n = c["N"]
-    start = case.params.get("fit_from", 0.5) * n[-1]
-    sel = n > start
+    last = cycles if cycles > 0 else n[-1]
+    sel = (n > case.params.get("fit_from", 0.5) * last) & (n <= last)
     if sel.sum() < 3:
-        sel = np.ones_like(n, bool)
+        sel = n <= last
     return fit_line(n[sel], c[column][sel])
+
+
+def window_text(cases, cycles: int) -> str:
+    """'cycles a–b': the fit window rate_fit uses for these cases with `cycles` shared cycles."""
+    if not cycles or not cases:
+        return "no window"
+    return f"cycles {math.floor(cases[0].params.get('fit_from', 0.5) * cycles) + 1}–{cycles}"
 
 
 def seed_mean(values):

@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from _common import (FAIL, INFO, INCONCLUSIVE, NOT_MEASURED, PASS, Target, colour, done, fit_line, fmt, label,
-                     models_of, phases, plt, rate_fit, save, seed_mean)
+                     models_of, phases, plt, rate_fit, save, seed_mean, common_cycles)
 
 TITLE = "Fig. 5 — hysteresis loops, permanent strain, compaction and vorticity (Δσ = 0.424 p0)"
 PAPER = [
@@ -121,8 +121,8 @@ def plot(cases, out_dir):
 
 def _targets(m, cs):
     t = []
-    fits = [rate_fit(c) for c in cs]
-    cycles = cs[0].params["cycles"]
+    cycles = common_cycles(cs)  # the seeds' rates over the cycles they all have
+    fits = [rate_fit(c, cycles=cycles) for c in cs]
     # open loops: strain accumulates
     rates = [f.slope for f in fits]
     r, se = seed_mean(rates)
@@ -176,7 +176,7 @@ def _targets(m, cs):
     dphi = []
     for c in cs:
         cy = c.cycles()
-        dphi.append(float(cy["phi_N"][-1] - c.prepare_case.prepared()["phi"]))
+        dphi.append(float(cy["phi_N"][cy["N"] <= cycles][-1] - c.prepare_case.prepared()["phi"]))
     d, dse = seed_mean(dphi)
     if len(cs) == 1:
         cy = cs[0].cycles()

@@ -3,8 +3,8 @@ import math
 
 import numpy as np
 
-from _common import (FAIL, INFO, INCONCLUSIVE, NOT_MEASURED, PASS, Target, colour, done, fit_line, fmt, label,
-                     models_of, plt, rate_fit, save, seed_mean)
+from _common import (FAIL, INFO, INCONCLUSIVE, NOT_MEASURED, PASS, Target, colour, common_cycles, done, fit_line,
+                     fmt, label, models_of, plt, rate_fit, save, seed_mean, window_text)
 
 TITLE = "Fig. 6 — ratcheting rate against the loading amplitude"
 PAPER = [
@@ -19,11 +19,12 @@ PAPER = [
 ]
 
 
-def rates_by_amplitude(cases, model, tag="fig06"):
-    """{amplitude: (mean rate, standard error, seeds)}; the standard error is over seeds, or the fit's with one seed."""
+def rates_by_amplitude(cases, model, tag="fig06", cycles=0):
+    """{amplitude: (mean rate, standard error, seeds)} fitted over the last half of `cycles` (0: each case's own);
+    the standard error is over seeds, or the fit's with one seed."""
     by = {}
     for c in done(cases, tag=tag, kind="ratchet", model=model):
-        by.setdefault(c.params["amplitude"], []).append(rate_fit(c))
+        by.setdefault(c.params["amplitude"], []).append(rate_fit(c, cycles=cycles))
     out = {}
     for a, fits in sorted(by.items()):
         r, se = seed_mean([f.slope for f in fits])
@@ -31,6 +32,25 @@ def rates_by_amplitude(cases, model, tag="fig06"):
             se = fits[0].slope_error
         out[a] = (r, se, len(fits))
     return out
+
+
+def shared_cycles(cases, models):
+    """(the cycles all of the models' Fig. 6 cases, the no-load ones too, have; the window's text): their rates
+    share one window."""
+    cs = [c for m in models for tag in ("fig06", "fig06_baseline") for c in done(cases, tag=tag, kind="ratchet",
+                                                                                    model=m)]
+    n = common_cycles(cs)
+    return n, window_text(cs, n)
+
+
+def net_rates(cases, m, cycles):
+    """(rates by amplitude, the same net of the no-load drift, the no-load rate or None), all over `cycles`."""
+    d = rates_by_amplitude(cases, m, cycles=cycles)
+    base = rates_by_amplitude(cases, m, tag="fig06_baseline", cycles=cycles).get(0.0)
+    if not base:
+        return d, d, None
+    s0 = base[1] if math.isfinite(base[1]) else 0.0
+    return d, {x: (v[0] - base[0], math.hypot(v[1], s0), v[2]) for x, v in d.items()}, base
 
 
 def power_fit(amps, rates):
@@ -46,10 +66,10 @@ def plot(cases, out_dir):
     targets = []
     models = [m for m in models_of(cases) if any("fig06" in c.tags for c in cases if c.model == m)]
     fig, ax = plt.subplots(figsize=(10.5, 5.2))
-    table = {}
+    windows = {}
     for m in models:
-        d = rates_by_amplitude(cases, m)
-        table[m] = d
+        shared, windows[m] = shared_cycles(cases, [m])
+        d, dn, base = net_rates(cases, m, shared)
         if not d:
             targets.append(Target("fig06.no_threshold", "ratcheting at the smallest amplitude (no threshold)",
                                   NOT_MEASURED, "no finished case", model=m))
@@ -60,59 +80,54 @@ def plot(cases, out_dir):
         pos = r > 0
         err = np.where(np.isfinite(se), se, 0)
         ax.errorbar(a[pos], r[pos], yerr=np.minimum(err[pos], 0.999 * r[pos]), fmt="o-", color=colour(m),
-                    capsize=3, label=f"{label(m)} ({max(v[2] for v in d.values())} seed(s))")
+                    capsize=3, label=f"{label(m)} ({max(v[2] for v in d.values())} seed(s), {windows[m]})")
         if (~pos).any():
             ax.errorbar(a[~pos], -r[~pos], yerr=err[~pos] * 0, fmt="o", mfc="none", color=colour(m),
                         label=f"{label(m)}, negative (|rate|)")
-        base = rates_by_amplitude(cases, m, tag="fig06_baseline").get(0.0)
+        rn = np.array([v[0] for v in dn.values()])
         if base:
             ax.axhline(abs(base[0]), color=colour(m), ls=":", lw=1,
                        label=f"{label(m)}: no load, |drift| {abs(base[0]):.2g}/cycle")
             # the rate the loading adds to the drift the preparation left
-            s0 = base[1] if math.isfinite(base[1]) else 0.0
-            dn = {x: (v[0] - base[0], math.hypot(v[1], s0), v[2]) for x, v in d.items()}
-            rn = np.array([v[0] for v in dn.values()])
             ok = rn > 0
             ax.plot(a[ok], rn[ok], "x--", color=colour(m), lw=0.8, label=f"{label(m)}, net of the no-load drift")
-        else:
-            dn, rn = d, r
         f = power_fit(a, rn)
         if f and math.isfinite(f.slope):
             x = np.array([a.min(), a.max()])
             ax.plot(x, 10 ** (f.intercept + f.slope * np.log10(x)), "-.", color=colour(m), lw=0.8,
                     label=f"power law{' (net)' if base else ''}, exponent {f.slope:.2f}")
-        table[m] = dn
-        targets += _targets(m, d, dn, f, base)
+        targets += _targets(m, d, dn, f, base, windows[m])
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("Δσ / p0")
-    ax.set_ylabel("Δγ/ΔN (slope of γ_N, last half of the cycles)")
+    ax.set_ylabel("Δγ/ΔN (slope of γ_N, last half of the cycles all of a law's cases have)")
     info = [c for c in done(cases, tag="fig06", kind="ratchet")][:1]
     if info:
         p = info[0].params
-        ax.set_title(f"Fig. 6: {p['cells']}×{p['cells']} grains, t0/t_s = {p['t0_ts']:g}, {p['cycles']} cycles "
+        ax.set_title(f"Fig. 6: {p['cells']}×{p['cells']} grains, t0/t_s = {p['t0_ts']:g}, {p['cycles']} cycles asked "
                      f"(mean ± s.e. over seeds; one seed: ± the fit's s.e.)", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.tight_layout()
     save(fig, out_dir, "fig06")
-    # law B against law A at each amplitude
-    if "lawA-cs" in table:
-        for m in table:
+    # law B against law A at each amplitude, both fitted over the cycles all their cases have
+    if "lawA-cs" in models:
+        for m in models:
             if m == "lawA-cs":
                 continue
-            common = [a for a in table[m] if a in table["lawA-cs"]]
+            shared, window = shared_cycles(cases, ["lawA-cs", m])
+            ra, rm = net_rates(cases, "lawA-cs", shared)[1], net_rates(cases, m, shared)[1]
+            common = [a for a in rm if a in ra]
             if common:
-                parts = [f"{a:g}: {table[m][a][0] / table['lawA-cs'][a][0]:.3g}" if table["lawA-cs"][a][0] else
-                         f"{a:g}: n/a" for a in common]
+                parts = [f"{a:g}: {rm[a][0] / ra[a][0]:.3g}" if ra[a][0] else f"{a:g}: n/a" for a in common]
                 targets.append(Target("fig06.ratio", f"rate of {label(m)} / rate of law A (each net of its "
                                       "no-load drift when there is a no-load case)", INFO,
-                                      "at Δσ/p0 = " + ", ".join(parts), "none (comparison)", "—", model=m))
+                                      "at Δσ/p0 = " + ", ".join(parts) + f" (both over {window})", "none (comparison)", "—", model=m))
     return targets
 
 
-def _targets(m, d, dn, f, base):
+def _targets(m, d, dn, f, base, window):
     """d: rates by amplitude; dn: the same net of the no-load drift (= d without a baseline case)."""
     t = []
     amps = sorted(d)
@@ -139,7 +154,7 @@ def _targets(m, d, dn, f, base):
         drift += (" — the drift is larger than the net rate (the preparation has not come to rest), so the "
                   "net rate is the small difference of two large ones")
     t.append(Target("fig06.no_threshold", f"ratcheting at the smallest amplitude (Δσ = {a0:g} p0): no threshold", st,
-                    f"rate {fmt(r[a0])} ± {fmt(se[a0], 2)} per cycle{drift}",
+                    f"rate {fmt(r[a0])} ± {fmt(se[a0], 2)} per cycle over {window}{drift}",
                     "|rate − no-load drift| > 2 s.e. (PASS); FAIL when it is not and the power law through the "
                     "larger amplitudes predicts a resolvable one (a threshold); INCONCLUSIVE otherwise",
                     "2 s.e. separates an accumulation from noise; the no-load case (Δσ = 0) measures the creep the "
@@ -160,7 +175,7 @@ def _targets(m, d, dn, f, base):
         st, meas = NOT_MEASURED, "fewer than 2 amplitudes"
     else:
         st = FAIL if bad else (INCONCLUSIVE if unres else PASS)
-        meas = (f"rates{net_note} " + ", ".join(f"{a:g}: {fmt(r[a])}" for a in amps) +
+        meas = (f"rates{net_note} over {window}: " + ", ".join(f"{a:g}: {fmt(r[a])}" for a in amps) +
                 (f"; significant decrease {', '.join(bad)}" if bad else "") +
                 (f"; decrease within noise {', '.join(unres)}" if unres else ""))
     t.append(Target("fig06.monotonic", "the rate decreases with decreasing amplitude", st, meas,
@@ -177,7 +192,7 @@ def _targets(m, d, dn, f, base):
         t.append(Target("fig06.smooth", "smooth decrease (power law in log–log, no jump)",
                         PASS if f.r2 >= 0.9 else FAIL,
                         f"exponent {f.slope:.2f} ± {f.slope_error:.2f}, R² = {f.r2:.3f} over {len(amps)} "
-                        f"amplitudes{net_note}",
+                        f"amplitudes{net_note}, {window}",
                         "R² ≥ 0.9 of log r against log Δσ",
                         "the paper claims no particular law; 0.9 tolerates curvature but not a step of an order of "
                         "magnitude between neighbours (a threshold)", model=m, value=f.r2))

@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from _common import (FAIL, INCONCLUSIVE, INFO, NOT_MEASURED, PASS, Target, colour, done, fmt, label, models_of,
-                     plt, rate_fit, save, seed_mean)
+                     plt, rate_fit, save, seed_mean, common_cycles, window_text)
 
 TITLE = "Fig. 7 — ratcheting rate against the period t0/t_s"
 PAPER = [
@@ -41,6 +41,8 @@ def plot(cases, out_dir):
             continue
         cmap = plt.get_cmap("plasma")
         ts = list(per)
+        shared = common_cycles([x for cs in per.values() for x in cs])
+        window = window_text(per[ts[0]], shared)
         rates = {}
         for k, (t0, cs) in enumerate(per.items()):
             c = cs[0]
@@ -48,7 +50,7 @@ def plot(cases, out_dir):
             ax[0].plot(np.concatenate([[0], cy["N"]]), np.concatenate([[0], cy["gamma_N"]]),
                        styles[mi % len(styles)], color=cmap(k / max(1, len(ts) - 1) * 0.85),
                        label=f"{label(m)}, t0/t_s = {t0:g}")
-            fits = [rate_fit(x) for x in cs]
+            fits = [rate_fit(x, cycles=shared) for x in cs]
             r, se = seed_mean([f.slope for f in fits])
             if len(fits) == 1:
                 se = fits[0].slope_error
@@ -57,15 +59,15 @@ def plot(cases, out_dir):
         y = np.array([rates[t][0] for t in ts])
         e = np.array([rates[t][1] for t in ts])
         ax[1].errorbar(x, y, yerr=np.where(np.isfinite(e), e, 0), fmt="o-", color=colour(m), capsize=3,
-                       label=label(m))
-        targets += _targets(m, rates)
+                       label=f"{label(m)}, {window}")
+        targets += _targets(m, rates, window)
     ax[0].set_xlabel("N (cycles)")
     ax[0].set_ylabel("γ_N")
     ax[0].ticklabel_format(axis="y", style="sci", scilimits=(-3, 3))
     ax[0].set_title("permanent strain for each period (seed of the first case)", fontsize=9)
     ax[1].set_xscale("log")
     ax[1].set_xlabel("t0 / t_s   (t_s = √(m/k_n), m = ρℓ² the mean grain mass)")
-    ax[1].set_ylabel("Δγ/ΔN (last half of the cycles)")
+    ax[1].set_ylabel("Δγ/ΔN (last half of the cycles all periods have)")
     ax[1].axhline(0, color="k", lw=0.5)
     ax[1].set_title("rate against the period (mean ± s.e.)", fontsize=9)
     for a in ax:
@@ -78,7 +80,7 @@ def plot(cases, out_dir):
     return targets
 
 
-def _targets(m, rates):
+def _targets(m, rates, window):
     ts = sorted(rates)
     if len(ts) < 2:
         return [Target("fig07.converged", "the rate converges as t0 grows", NOT_MEASURED, "fewer than 2 periods",
@@ -100,7 +102,7 @@ def _targets(m, rates):
     return [
         Target("fig07.converged", "the rate converges as t0 grows (the two longest periods agree)", st,
                f"t0/t_s = {ts[-2]:g}: {fmt(r1)} ± {fmt(s1, 2)}; {ts[-1]:g}: {fmt(r2)} ± {fmt(s2, 2)}; "
-               f"change {100 * rel:.0f} % (2 σ of the difference: {fmt(2 * sd, 2)})",
+               f"change {100 * rel:.0f} % (2 σ of the difference: {fmt(2 * sd, 2)}); every period over {window}",
                f"|r(t_max) − r(t_prev)| ≤ {100 * TOLERANCE:.0f} % of r(t_max); INCONCLUSIVE when larger but within "
                "2 σ of the difference",
                "10 %: looser than the paper's Δt criterion (3 %), which is a smaller effect than a doubling of the "

@@ -3,7 +3,8 @@ import math
 
 import numpy as np
 
-from _common import FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, done, fmt, plt, rate_fit, save
+from _common import (FAIL, INCONCLUSIVE, NOT_MEASURED, PASS, Target, common_cycles, done, fmt, plt, rate_fit, save,
+                     window_text)
 
 ORDER = 60
 TITLE = "Time step — the rate against Δt (section 3)"
@@ -25,7 +26,8 @@ def plot(cases, out_dir):
         return [Target("timestep.rate", "rate changes < 3 % for Δt < 0.15 √(m_min/k_n)", NOT_MEASURED, why,
                        model="lawA-cs")]
     f = np.array([c.params["dt_factor"] for c in cs])
-    fits = [rate_fit(c) for c in cs]
+    shared = common_cycles(cs)
+    fits = [rate_fit(c, cycles=shared) for c in cs]
     r = np.array([x.slope for x in fits])
     se = np.array([x.slope_error for x in fits])
     fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -34,7 +36,7 @@ def plot(cases, out_dir):
     ax.set_ylabel("Δγ/ΔN")
     ax.axvline(0.15, color="k", ls=":", lw=0.8)
     ax.set_title(f"law A, Δσ = {cs[0].params['amplitude']:g} p0, t0/t_s = {cs[0].params['t0_ts']:g}, "
-                 f"{cs[0].params['cycles']} cycles", fontsize=9)
+                 f"fit over {window_text(cs, shared)}", fontsize=9)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     save(fig, out_dir, "timestep")
@@ -47,7 +49,8 @@ def plot(cases, out_dir):
     st = PASS if worst <= TOLERANCE else (INCONCLUSIVE if worst <= 2 * noise else FAIL)
     return [Target("timestep.rate", "rate changes < 3 % for Δt < 0.15 √(m_min/k_n)", st,
                    ", ".join(f"{a:g}: {fmt(b)}" for a, b in zip(f, r)) +
-                   f"; largest change from Δt = {f[0]:g}: {100 * worst:.1f} % (2 σ: {200 * noise:.1f} %)",
+                   f"; largest change from Δt = {f[0]:g}: {100 * worst:.1f} % (2 σ: {200 * noise:.1f} %); "
+                   f"{window_text(cs, shared)}",
                    "|r(Δt)/r(Δt_min) − 1| ≤ 3 % for every Δt ≤ 0.15 √(m_min/k_n)",
                    "the paper's own 3 %; INCONCLUSIVE when the rates' noise is larger", model="lawA-cs",
                    value=worst)]
