@@ -25,6 +25,7 @@ def has_micro(case) -> bool:
 def micro_cases(cases, model=None, amplitude=None):
     """Finished load cases with micro/ files, ordered by seed (the first is the one drawn)."""
     out = [c for c in done(cases, kind="ratchet", model=model) if has_micro(c) and "dt_factor" not in c.params
+           and "preparation_mu" not in c.params
            and c.params["amplitude"] > 0 and abs(c.params["t0_ts"] - max_t0(cases)) < 1e-9
            and (amplitude is None or abs(c.params["amplitude"] - amplitude) < 1e-12)]
     return sorted(out, key=lambda c: (c.seed, -c.params["amplitude"]))

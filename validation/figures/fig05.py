@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from _common import (FAIL, INFO, INCONCLUSIVE, NOT_MEASURED, PASS, Target, colour, done, fit_line, fmt, label,
-                     models_of, phases, plt, rate_fit, save, seed_mean, common_cycles)
+                     models_of, phases, plt, rate_fit, save, seed_mean, common_cycles, window_text)
 
 TITLE = "Fig. 5 — hysteresis loops, permanent strain, compaction and vorticity (Δσ = 0.424 p0)"
 PAPER = [
@@ -27,6 +27,29 @@ AMPLITUDE = 0.424
 def _cases(cases, model):
     return sorted([c for c in done(cases, tag="fig05", kind="ratchet", model=model)
                    if abs(c.params["amplitude"] - AMPLITUDE) < 1e-12], key=lambda c: c.seed)
+
+
+def _preparation_cases(cases, model):
+    """Fig. 5's load case started from a sample prepared at another friction (tag fig05_preparation)."""
+    return [c for c in done(cases, tag="fig05_preparation", kind="ratchet", model=model)
+            if abs(c.params["amplitude"] - AMPLITUDE) < 1e-12]
+
+
+def _preparation_targets(m, main, variants):
+    """The rate on each other preparation beside the main case's, over the cycles both have."""
+    t = []
+    for v in variants:
+        shared = common_cycles([main, v])
+        fm, fv = rate_fit(main, cycles=shared), rate_fit(v, cycles=shared)
+        zm, zv = main.prepare_case.prepared()["coordination"], v.prepare_case.prepared()["coordination"]
+        t.append(Target("fig05.preparation", f"the rate on a sample compressed at μ = {v.params['preparation_mu']:g} "
+                        "(the coordination the preparation leaves)", INFO,
+                        f"{fmt(fv.slope)} ± {fmt(fv.slope_error, 2)} per cycle (z = {zv:.2f}, R² = {fv.r2:.3f}) "
+                        f"against {fmt(fm.slope)} ± {fmt(fm.slope_error, 2)} (z = {zm:.2f}, R² = {fm.r2:.3f}) on the "
+                        f"load cases' preparation, both over {window_text([main], shared)}",
+                        "none: the paper does not say how its samples were compressed (its z is 4.4)", "—",
+                        model=m, value=fv.slope))
+    return t
 
 
 def _with_start(c, col):
@@ -83,6 +106,11 @@ def plot(cases, out_dir):
                 a.plot(n, y, "o-" if c is main else "-", ms=3, lw=1.5 if c is main else 0.7,
                        color=colour(m) if c is main else "0.6", label=f"seed {c.seed}" if len(cs) > 1 else None)
             if col == "gamma_N":
+                for v in _preparation_cases(cases, m):
+                    n, y = _with_start(v, col)
+                    a.plot(n, y, "--", lw=1.2, color="0.35",
+                           label=f"sample prepared at μ = {v.params['preparation_mu']:g} (z = "
+                                 f"{v.prepare_case.prepared()['coordination']:.2f})")
                 f = rate_fit(main)
                 if math.isfinite(f.slope):
                     x = np.array(f.window)
@@ -99,6 +127,7 @@ def plot(cases, out_dir):
         fig.tight_layout()
         save(fig, out_dir, f"fig05_{m}")
         targets += _targets(m, cs)
+        targets += _preparation_targets(m, main, _preparation_cases(cases, m))
     if sum(1 for m in models if _cases(cases, m)) > 1:
         fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
         for m in models:
