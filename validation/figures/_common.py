@@ -178,8 +178,12 @@ def fmt(x, digits=3) -> str:
     return f"{x:.{digits}g}"
 
 
-def done(cases, tag=None, kind=None, model=None):
-    return [c for c in cases if c.done and (tag is None or tag in c.tags) and (kind is None or c.kind == kind)
+def done(cases, tag=None, kind=None, model=None, unfinished=False):
+    """The finished cases (with a tag, kind, model). A load case stopped, or still running, before it
+    ever finished counts only with `unfinished=True` (its first cycles; see Case.as_run): one just begun
+    would otherwise pull the windows the figures share down to its few cycles."""
+    return [c for c in cases if c.done and (unfinished or not getattr(c, "unfinished", False))
+            and (tag is None or tag in c.tags) and (kind is None or c.kind == kind)
             and (model is None or c.model == model)]
 
 

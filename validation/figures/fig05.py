@@ -31,7 +31,7 @@ def _cases(cases, model):
 
 def _preparation_cases(cases, model):
     """Fig. 5's load case started from a sample prepared at another friction (tag fig05_preparation)."""
-    return [c for c in done(cases, tag="fig05_preparation", kind="ratchet", model=model)
+    return [c for c in done(cases, tag="fig05_preparation", kind="ratchet", model=model, unfinished=True)
             if abs(c.params["amplitude"] - AMPLITUDE) < 1e-12]
 
 
