@@ -44,7 +44,8 @@ def _preparation_targets(m, main, variants):
         zm, zv = main.prepare_case.prepared()["coordination"], v.prepare_case.prepared()["coordination"]
         t.append(Target("fig05.preparation", f"the rate on a sample compressed at μ = {v.params['preparation_mu']:g} "
                         "(the coordination the preparation leaves)", INFO,
-                        f"{fmt(fv.slope)} ± {fmt(fv.slope_error, 2)} per cycle (z = {zv:.2f} over the whole sample, R² = {fv.r2:.3f}) "
+                        f"{fmt(fv.slope)} ± {fmt(fv.slope_error, 2)} per cycle (z = {zv:.2f} over the whole "
+                        f"sample, R² = {fv.r2:.3f}) "
                         f"against {fmt(fm.slope)} ± {fmt(fm.slope_error, 2)} (z = {zm:.2f}, R² = {fm.r2:.3f}) on the "
                         f"load cases' preparation, both over {window_text([main], shared)}",
                         "none: the paper does not say how its samples were compressed (its z is 4.4)", "—",
