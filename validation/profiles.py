@@ -13,9 +13,10 @@ each into a folder `DIR/cases/<name>/` with its scene file. Kinds:
 - `ratchet`: `sprat ratchet --sample` of one model, seed, amplitude Δσ/p0
   (0: the no-load baseline, the drift of γ_N the preparation leaves),
   period t0 (given as t0/t_s, t_s = √(m/k_n) with m = ρℓ², the mean grain
-  mass) and number of cycles; with `preparation_mu`, Fig. 5's case started
-  from that preparation variant (tag `fig05_preparation`; no other figure
-  uses it).
+  mass) and number of cycles; with `preparation_mu`, Fig. 5's case and the
+  no-load case started from that preparation variant (tags
+  `fig05_preparation`, `fig05_preparation_baseline`; no other figure uses
+  them).
 
 Tags say which figure uses a case (`fig05`, `fig06`, `fig06_baseline`,
 `fig07`, `timestep`); a case used by several figures is run once. A case
@@ -70,11 +71,14 @@ def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig0
                     "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": {"timestep"}})
     # Fig. 5's load case on the sample prepared at each preparation_mu (first seed; the cycles at the law's μ):
     # how much the rate owes to the coordination the preparation leaves (the paper's 4.4 needs μ = 0 here).
+    # With its no-load baseline: the drift that preparation leaves.
     for mu in preparation_mus:
         for m in models:
-            out.append({"kind": "ratchet", "model": m, "seed": seeds[0], "cells": cells, "amplitude": fig05,
-                        "t0_ts": fig06_t0, "cycles": cycles, "dt": DT[m], "preparation_mu": mu,
-                        "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": {"fig05_preparation"}})
+            for amplitude, tag in [(fig05, "fig05_preparation")] + ([(0.0, "fig05_preparation_baseline")]
+                                                                    if baseline else []):
+                out.append({"kind": "ratchet", "model": m, "seed": seeds[0], "cells": cells, "amplitude": amplitude,
+                            "t0_ts": fig06_t0, "cycles": cycles, "dt": DT[m], "preparation_mu": mu,
+                            "rows_per_cycle": rows_per_cycle, "fit_from": fit_from, "tags": {tag}})
     prepares = [{"kind": "prepare", "model": m, "seed": s, "cells": cells, "dt": DT[m]} for m, s in sorted(used)]
     prepares += [dict(c, preparation_mu=mu, tags={"coordination"}) for mu in preparation_mus
                  for c in prepares if c["seed"] == seeds[0] and c["model"] in models]

@@ -4,7 +4,8 @@ import math
 import numpy as np
 
 from _common import (FAIL, INFO, INCONCLUSIVE, NOT_MEASURED, PASS, Target, colour, done, fit_line, fmt, label,
-                     models_of, phases, plt, rate_fit, save, seed_mean, common_cycles, window_text)
+                     models_of, phases, plt, rate_fit, save, seed_mean, common_cycles, cycles_run,
+                     window_text)
 
 TITLE = "Fig. 5 — hysteresis loops, permanent strain, compaction and vorticity (Δσ = 0.424 p0)"
 PAPER = [
@@ -29,27 +30,41 @@ def _cases(cases, model):
                    if abs(c.params["amplitude"] - AMPLITUDE) < 1e-12], key=lambda c: c.seed)
 
 
-def _preparation_cases(cases, model):
-    """Fig. 5's load case started from a sample prepared at another friction (tag fig05_preparation)."""
-    return [c for c in done(cases, tag="fig05_preparation", kind="ratchet", model=model, unfinished=True)
-            if abs(c.params["amplitude"] - AMPLITUDE) < 1e-12]
+def _preparation_cases(cases, model, tag="fig05_preparation"):
+    """Fig. 5's load case (or, with tag fig05_preparation_baseline, the no-load one) started from a sample
+    prepared at another friction."""
+    amplitude = 0.0 if tag.endswith("baseline") else AMPLITUDE
+    return [c for c in done(cases, tag=tag, kind="ratchet", model=model, unfinished=True)
+            if abs(c.params["amplitude"] - amplitude) < 1e-12]
 
 
-def _preparation_targets(m, main, variants):
-    """The rate on each other preparation beside the main case's, over the cycles both have."""
+def _preparation_targets(cases, m, main):
+    """The rate on each other preparation beside the main case's, over the cycles both have, each also net of
+    its sample's no-load drift when that no-load case has those cycles."""
     t = []
-    for v in variants:
+    base = [c for c in done(cases, tag="fig06_baseline", kind="ratchet", model=m) if c.seed == main.seed]
+    for v in _preparation_cases(cases, m):
+        vbase = [b for b in _preparation_cases(cases, m, "fig05_preparation_baseline")
+                 if b.params["preparation_mu"] == v.params["preparation_mu"] and b.seed == v.seed]
+        pair = [(main, base[0] if base else None), (v, vbase[0] if vbase else None)]
         shared = common_cycles([main, v])
-        fm, fv = rate_fit(main, cycles=shared), rate_fit(v, cycles=shared)
-        zm, zv = main.prepare_case.prepared()["coordination"], v.prepare_case.prepared()["coordination"]
+        parts = []
+        for c, b in pair:
+            f = rate_fit(c, cycles=shared)
+            text = (f"{fmt(f.slope)} ± {fmt(f.slope_error, 2)} per cycle (z = "
+                    f"{c.prepare_case.prepared()['coordination']:.2f} over the whole sample, R² = {f.r2:.3f}")
+            if b is not None and cycles_run(b) >= shared:
+                fb = rate_fit(b, cycles=shared)
+                text += f"; no-load drift {fmt(fb.slope)} ± {fmt(fb.slope_error, 2)}, net {fmt(f.slope - fb.slope)}"
+            elif b is not None:
+                text += f"; its no-load case has {cycles_run(b)} cycles only"
+            parts.append(text + ")")
         t.append(Target("fig05.preparation", f"the rate on a sample compressed at μ = {v.params['preparation_mu']:g} "
                         "(the coordination the preparation leaves)", INFO,
-                        f"{fmt(fv.slope)} ± {fmt(fv.slope_error, 2)} per cycle (z = {zv:.2f} over the whole "
-                        f"sample, R² = {fv.r2:.3f}) "
-                        f"against {fmt(fm.slope)} ± {fmt(fm.slope_error, 2)} (z = {zm:.2f}, R² = {fm.r2:.3f}) on the "
-                        f"load cases' preparation, both over {window_text([main], shared)}",
+                        f"{parts[1]} against {parts[0]} on the load cases' preparation, both over "
+                        f"{window_text([main], shared)}",
                         "none: the paper does not say how its samples were compressed (its z is 4.4)", "—",
-                        model=m, value=fv.slope))
+                        model=m, value=rate_fit(v, cycles=shared).slope))
     return t
 
 
@@ -128,7 +143,7 @@ def plot(cases, out_dir):
         fig.tight_layout()
         save(fig, out_dir, f"fig05_{m}")
         targets += _targets(m, cs)
-        targets += _preparation_targets(m, main, _preparation_cases(cases, m))
+        targets += _preparation_targets(cases, m, main)
     if sum(1 for m in models if _cases(cases, m)) > 1:
         fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
         for m in models:
