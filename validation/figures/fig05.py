@@ -48,9 +48,8 @@ def _preparation_targets(cases, m, main):
                  if b.params["preparation_mu"] == v.params["preparation_mu"] and b.seed == v.seed]
         pair = [(main, base[0] if base else None), (v, vbase[0] if vbase else None)]
         shared = common_cycles([main, v])
-        parts = []
-        for c, b in pair:
-            f = rate_fit(c, cycles=shared)
+        parts, fits = [], [rate_fit(c, cycles=shared) for c, _ in pair]
+        for (c, b), f in zip(pair, fits):
             text = (f"{fmt(f.slope)} ± {fmt(f.slope_error, 2)} per cycle (z = "
                     f"{c.prepare_case.prepared()['coordination']:.2f} over the whole sample, R² = {f.r2:.3f}")
             if b is not None and cycles_run(b) >= shared:
@@ -64,7 +63,7 @@ def _preparation_targets(cases, m, main):
                         f"{parts[1]} against {parts[0]} on the load cases' preparation, both over "
                         f"{window_text([main], shared)}",
                         "none: the paper does not say how its samples were compressed (its z is 4.4)", "—",
-                        model=m, value=rate_fit(v, cycles=shared).slope))
+                        model=m, value=fits[1].slope))
     return t
 
 
