@@ -33,6 +33,34 @@ if(SPRAT_WERROR)
   target_compile_options(sprat_warnings INTERFACE -Werror)
 endif()
 
+# Never fuse a*b + c into one rounding: the exact predicates' filters
+# (lib/geometry/clipping.cpp) bound the rounding of each operation as written,
+# and a contraction the compiler chooses would break them (GCC contracts by
+# default wherever FMA exists: x86-64-v3, aarch64). std::fma stays fused.
+add_compile_options(-ffp-contract=off)
+
+# Instruction set. AVX2 + FMA (x86-64-v3, CPUs since 2013–2015): std::fma in
+# the double-double code inline instead of a libm call, and wider vectors;
+# one Table-1 cycle ≈ 7 % faster (README, Performance). "auto" uses it when
+# the building machine runs it (sprat is built where it runs), else the
+# baseline; "native", another -march value, or "" (the baseline) by hand.
+set(SPRAT_MARCH "auto" CACHE STRING "-march for sprat and its tests: auto, native, x86-64-v3, ... or empty")
+if(SPRAT_MARCH STREQUAL "auto")
+  set(SPRAT_MARCH "")
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    include(CheckCXXSourceRuns)
+    check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"x86-64-v3\") ? 0 : 1; }"
+                          SPRAT_HOST_RUNS_X86_64_V3)
+    if(SPRAT_HOST_RUNS_X86_64_V3)
+      set(SPRAT_MARCH "x86-64-v3")
+    endif()
+  endif()
+endif()
+if(SPRAT_MARCH)
+  add_compile_options(-march=${SPRAT_MARCH})
+endif()
+message(STATUS "sprat: -march=${SPRAT_MARCH} (empty: the compiler's baseline)")
+
 # Sanitizers apply to every target of this project (the libraries, the app,
 # the tests), not to the prebuilt dependencies. -fno-sanitize-recover makes
 # any UB report fatal, so a test cannot pass while UBSan complains;

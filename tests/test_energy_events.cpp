@@ -177,6 +177,11 @@ INSTANTIATE_TEST_SUITE_P(Gear, EventRestartDamped, ::testing::Values("gear4", "g
 // 2e-7) ends in the same bits as at commit be51f16, before event restarts
 // existed (positions, angles and velocities printed there with %a by a
 // driver linked against that commit's libraries), and nothing is bridged.
+// Those bits are the baseline instruction set's: with FMA (-march=x86-64-v3,
+// SPRAT_MARCH's default where the CPU has it) Eigen fuses the multiply-adds
+// of its small matrix products, so the same step rounds differently. The FMA
+// values were printed by this test's build at the commit that made that the
+// default, whose baseline build still gave be51f16's: the same operations.
 TEST(EventRestartOff, DefaultStepIsUnchanged) {
   World w = hexagon_world("gear5", 2e-7, false, 0);
   const CollisionReport c = run_collision(w, 0.05);
@@ -187,9 +192,15 @@ TEST(EventRestartOff, DefaultStepIsUnchanged) {
   const double got[] = {P.position[0].x(), P.position[0].y(), P.angle[0], P.velocity[0].x(), P.velocity[0].y(),
                         P.angular_velocity[0], P.position[1].x(), P.position[1].y(), P.angle[1], P.velocity[1].x(),
                         P.velocity[1].y(), P.angular_velocity[1]};
+#ifdef __FMA__
+  const double before[] = {0x1.e54c7cee5c8f7p-11, 0x1.6b53560ee5bebp-13, 0x1.9c207abb5143bp-6,  0x1.65bf1d9cd8661p-4,
+                           -0x1.fa634708957f6p-2, -0x1.b65a0f3569db3p+6, 0x1.602ecbcef1ad7p-7,  0x1.0733318079609p-8,
+                           -0x1.6311aa078e179p-6, 0x1.a6903898c9e7cp-2,  0x1.639809eab126cp-1,  -0x1.1408c005c5a32p+7};
+#else
   const double before[] = {0x1.e54c7cee5c8f7p-11, 0x1.6b53560ee5beap-13, 0x1.9c207abb5143dp-6,  0x1.65bf1d9cd86a1p-4,
                            -0x1.fa634708957e6p-2, -0x1.b65a0f3569d9bp+6, 0x1.602ecbcef1ad7p-7,  0x1.0733318079609p-8,
                            -0x1.6311aa078e178p-6, 0x1.a6903898c9e5ep-2,  0x1.639809eab1264p-1,  -0x1.1408c005c5a34p+7};
+#endif
   EXPECT_EQ(c.steps, 4734u);
   for (std::size_t k = 0; k < std::size(before); ++k) EXPECT_EQ(got[k], before[k]) << "component " << k;
 }
