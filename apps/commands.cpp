@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "build_info.hpp"
 #include "io/csv.hpp"
 #include "io/micro_output.hpp"
 #include "io/sample_file.hpp"
@@ -49,12 +50,13 @@ void make_parent(const std::string& path) {
 
 std::string conventions(const Scene& s) {
   return fmt::format(
+      "written by {}\n"
       "loading: {}\n"
       "stresses from wall forces, compression positive; sigma1 vertical (top/bottom), sigma2 horizontal\n"
       "strain: eps = -sym(F), F the least-squares displacement gradient of the RVE (centres within 10 l of the\n"
       "  centre, touching a grain or a wall when cycling starts); eps1 = eps_yy, eps2 = eps_xx, gamma = eps1 - eps2, eps_v = eps1 + eps2, omega = (F_xy - F_yx)/2\n"
       "walls: left and bottom fixed, right (sigma2 * height) and top (sigma1 * width) stress controlled",
-      loading_formula(s.loading));
+      kBuildDescription, loading_formula(s.loading));
 }
 
 // A one-line progress report that rewrites itself (terminals only).

@@ -6,11 +6,14 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "build_info.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"sprat: 2D discrete-element simulation of polygonal grains under cyclic loading"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(sprat::app::kBuildDescription),
+                       "print the version, compiler, build type and instruction set, and exit");
   sprat::app::Options opt;
 
   auto* pack = app.add_subcommand("pack", "generate the Voronoi sample of a scene and write it as a scene file");

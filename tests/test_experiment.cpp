@@ -108,8 +108,15 @@ TEST(Experiment, SmallSampleCyclesReproducibly) {
     for (double v : row) EXPECT_TRUE(std::isfinite(v));
   EXPECT_EQ(read(a / "cycles.csv"), read(b / "cycles.csv"));
   EXPECT_EQ(read(a / "timeseries.csv"), read(b / "timeseries.csv"));
-  EXPECT_TRUE(fs::exists(a / "scene.toml"));
   EXPECT_TRUE(fs::exists(a / "timing.csv"));
+  // The run names the build that made it (`sprat --version`): its bits are
+  // that build's (README, Building by hand).
+  std::string version;
+  ASSERT_EQ(run(kSprat + " --version", &version), 0) << version;
+  EXPECT_EQ(version.rfind("sprat ", 0), 0u) << version;
+  EXPECT_NE(version.find("-march="), std::string::npos) << version;
+  version.erase(version.find_last_not_of('\n') + 1);
+  EXPECT_NE(read(a / "scene.toml").find("# written by " + version + "\n"), std::string::npos) << read(a / "scene.toml");
 
   // The prepared sample can be cycled again (its exact reload is checked in
   // PreparedSampleReloadsItsState).
