@@ -671,26 +671,39 @@ inline std::uint32_t left_mask(const Vec2& a1, const Vec2& a2, const SoaPolygon&
   return static_cast<std::uint32_t>(bits[0] | bits[1]) & ((std::uint32_t{1} << B.count) - 1);
 }
 
-// Bit i of the result: bits i−1 and i of `mask` differ (cyclic, `count` bits).
-inline std::uint32_t flips(std::uint32_t mask, int count) {
+// Bit i of the result is bit i−1 of `mask` (cyclic, `count` bits): for
+// masks over vertices, bit i then says the same of edge i's tail.
+inline std::uint32_t tails(std::uint32_t mask, int count) {
   const std::uint32_t all = (std::uint32_t{1} << count) - 1;
-  return mask ^ (((mask << 1) | (mask >> (count - 1))) & all);
+  return ((mask << 1) | (mask >> (count - 1))) & all;
 }
 
-// An edge's bounding box meets the box `b` (closed: touching counts). An
-// edge that crosses an edge of the other polygon meets that polygon's box
-// (the crossing is in both), so only these edges need their signs.
-bool edge_meets(const Vec2& a, const Vec2& c, const Box& b) {
-  return std::max(a.x(), c.x()) >= b.lo.x() && std::min(a.x(), c.x()) <= b.hi.x() &&
-         std::max(a.y(), c.y()) >= b.lo.y() && std::min(a.y(), c.y()) <= b.hi.y();
-}
+// Bit i of the result: bits i−1 and i of `mask` differ (cyclic, `count` bits).
+inline std::uint32_t flips(std::uint32_t mask, int count) { return mask ^ tails(mask, count); }
 
-// Edges (bit = head vertex) of V that meet box b.
-std::uint32_t edges_meeting(std::span<const Vec2> V, const Box& b) {
-  const int n = static_cast<int>(V.size());
-  std::uint32_t bits = 0;
-  for (int i = 0; i < n; ++i) bits |= static_cast<std::uint32_t>(edge_meets(V[i == 0 ? n - 1 : i - 1], V[i], b)) << i;
-  return bits;
+// Edges (bit = head vertex) of V whose bounding boxes meet the box `b`
+// (closed: touching counts). An edge that crosses an edge of the other
+// polygon meets that polygon's box (the crossing is in both), so only these
+// edges need their signs. An edge's box misses b exactly when both its ends
+// lie beyond the same side of b: four masks over the vertices, each ANDed
+// with itself shifted to the edges' tails (the per-edge min/max test, two
+// lanes at a time; measured: the per-edge loop was 9 % of a Table-1 step).
+std::uint32_t edges_meeting(const SoaPolygon& V, const Box& b) {
+  LaneBits left = {0, 0}, right = {0, 0}, below = {0, 0}, above = {0, 0}, weight = {1, 2};
+  for (int k = 0; k < V.padded; k += 2) {
+    const Lanes x = load_lanes(V.x + k), y = load_lanes(V.y + k);
+    left |= (x < b.lo.x()) & weight;
+    right |= (x > b.hi.x()) & weight;
+    below |= (y < b.lo.y()) & weight;
+    above |= (y > b.hi.y()) & weight;
+    weight <<= 2;
+  }
+  const std::uint32_t all = (std::uint32_t{1} << V.count) - 1;
+  const auto beyond = [&](LaneBits side) {
+    const std::uint32_t vertices = static_cast<std::uint32_t>(side[0] | side[1]) & all;
+    return vertices & tails(vertices, V.count);
+  };
+  return all & ~(beyond(left) | beyond(right) | beyond(below) | beyond(above));
 }
 
 // The sign columns of one polygon's edges against the other's vertices
@@ -738,7 +751,7 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
   // Only edges meeting the other's box are tried; an empty column is a
   // separating axis (empty overlap).
-  const std::uint32_t p_edges = edges_meeting(P, q_box), q_edges = edges_meeting(Q, p_box);
+  const std::uint32_t p_edges = edges_meeting(p_soa, q_box), q_edges = edges_meeting(q_soa, p_box);
   for (std::uint32_t e = p_edges; e != 0; e &= e - 1)
     if (p_column(std::countr_zero(e)) == 0 && !unsure) return MatrixResult::kTraced;
   std::array<int, kMatrixMax> exit_q, entry_p;
