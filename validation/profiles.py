@@ -19,7 +19,8 @@ each into a folder `DIR/cases/<name>/` with its scene file. Kinds:
   them).
 
 Tags say which figure uses a case (`fig05`, `fig06`, `fig06_baseline`,
-`fig07`, `timestep`); a case used by several figures is run once. A case
+`fig07`, `timestep`, `coordination`: only the coordination while cycling); a
+case used by several figures is run once. A case
 with `dt_factor` runs at Δt = dt_factor · √(m_min/k_n) (the time-step check).
 A load case with `micro` writes the micromechanics files (`[output] micro =
 true`, Figs. 9–11, 13–15) whether or not the runner is given `--micro`.
@@ -35,7 +36,7 @@ PAPER_T0_TS = 4000  # Table 1: t0 = 0.1 s, t_s = √(0.1 kg / 1.6e8 N/m) = 25 µ
 
 def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig06_t0, fig07_t0s, fig07_amplitude,
            fig07_seeds, cycles, rows_per_cycle, fit_from, fig05_models=None, baseline=True, dt_factors=(),
-           micro=False, preparation_mus=()):
+           micro=False, preparation_mus=(), fig05_only_amplitudes=()):
     out = [{"kind": "pack", "seed": s, "cells": 20} for s in pack_seeds]
     used = set()
 
@@ -53,6 +54,11 @@ def _cases(base, cells, pack_seeds, models, seeds, fig05, fig06_amplitudes, fig0
     for m in fig05_models or models:
         for s in seeds:
             ratchet(m, s, fig05, fig06_t0, ["fig05", "fig06"] if m in models else ["fig05"])
+    # The models of Fig. 5 only, also at these amplitudes (first seed): the coordination while cycling is
+    # stated for Δσ < 0.5 Δσ_max, which Fig. 5's 0.424 p0 may exceed.
+    for m in sorted(set(fig05_models or models) - set(models)):
+        for a in fig05_only_amplitudes:
+            ratchet(m, seeds[0], a, fig06_t0, ["coordination"])
     for m in models:
         for s in seeds:
             for a in fig06_amplitudes:
@@ -105,14 +111,15 @@ def quick():
 def full():
     """The paper's sizes: 20 × 20 grains (Table 1, validation/scenes/table1.toml),
     t0 = 0.1 s (t0/t_s = 4000), Δσ/p0 from 1e-3 to 0.424, 5 seeds, both laws
-    (and law B with the anchored spring at Δσ = 0.424 p0), 100 cycles."""
+    (and law B with the anchored spring at Δσ = 0.424 p0, and at 0.2 p0 for the coordination while
+    cycling), 100 cycles."""
     return _cases(base="table1.toml", cells=20, pack_seeds=list(range(1, 11)),
                   models=["lawA-cs", "lawB-cs"], seeds=[1, 2, 3, 4, 5],
                   fig05=0.424, fig06_amplitudes=[0.001, 0.003, 0.01, 0.03, 0.1, 0.2, 0.424],
                   fig06_t0=PAPER_T0_TS, fig07_t0s=[250, 500, 1000, 2000, 4000], fig07_amplitude=0.424,
                   fig07_seeds=[1], cycles=100, rows_per_cycle=100, fit_from=0.5,
                   fig05_models=["lawA-cs", "lawB-cs", "lawB-anch"], dt_factors=[0.05, 0.1, 0.15],
-                  preparation_mus=[0.0])
+                  preparation_mus=[0.0], fig05_only_amplitudes=[0.2])
 
 
 PROFILES = {"quick": quick, "full": full}
