@@ -9,6 +9,7 @@ add_library(sprat_core STATIC
   system/particles.cpp
   system/walls.cpp
   system/contact_table.cpp
+  neighbours/feature_lists.cpp
   neighbours/verlet_list.cpp
   integrators/gear.cpp
   integrators/verlet.cpp

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "contact_models/spheropolygon/spheropolygon.hpp"
@@ -168,4 +169,51 @@ TEST_P(WorldFeatureLists, SameBitsAsTheFullScan) {
   std::size_t differ = 0;
   for (std::size_t k = 0; k < listed.bits.size(); ++k) differ += listed.bits[k] != scanned.bits[k];
   EXPECT_EQ(differ, 0u);
+}
+
+// Built in parts (as the threads of a step build them: FeatureLists::begin,
+// build_part per range, join), the lists are those built in one go, whatever
+// the order the parts are given in and with empty parts among them.
+TEST(FeatureLists, BuiltInPartsAsInOneGo) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const SpheropolygonNormal law(SpheropolygonSettings{});
+  Particles p;
+  for (int k = 0; k < 30; ++k) {
+    p.add(random_shape(rng), 1.0);
+    const int column = k % 6, row = k / 6;  // a 6 × 5 grid, 1.9 apart: neighbours near contact
+    p.position.back() = Vec2(1.9 * column + 0.2 * unit(rng), 1.9 * row + 0.2 * unit(rng));
+    p.angle.back() = 2 * std::numbers::pi * unit(rng);
+  }
+  p.update_world_vertices();
+  std::vector<PairContact> pairs;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j)
+      if ((p.position[i] - p.position[j]).norm() < p.bounding_radius(i) + p.bounding_radius(j) + 0.2)
+        pairs.push_back({i, j, {}});
+  ASSERT_GT(pairs.size(), 40u);
+  const auto body = [&](std::uint32_t i) { return body_of(p, i); };
+  FeatureLists whole, parts;
+  whole.build(law, pairs, body, 0.2);
+  ASSERT_GT(whole.items(), pairs.size()) << "a test of nothing: too few listed features";
+  const std::size_t a = pairs.size() / 3, b = 2 * pairs.size() / 3;
+  for (int round = 0; round < 2; ++round) {  // the second reuses the first's storage
+    parts.begin(pairs.size(), 4);
+    parts.build_part(2, law, pairs, b, pairs.size(), body, 0.2);
+    parts.build_part(0, law, pairs, a, a, body, 0.2);
+    parts.build_part(3, law, pairs, 0, a, body, 0.2);
+    parts.build_part(1, law, pairs, a, b, body, 0.2);
+    parts.join();
+    ASSERT_EQ(parts.pairs(), whole.pairs());
+    ASSERT_EQ(parts.items(), whole.items());
+    for (std::size_t q = 0; q < pairs.size(); ++q) {
+      const auto x = whole.of(q), y = parts.of(q);
+      ASSERT_TRUE(std::equal(x.begin(), x.end(), y.begin(), y.end())) << "pair " << q << ", round " << round;
+    }
+  }
+  // Parts that leave a gap are refused.
+  parts.begin(pairs.size(), 2);
+  parts.build_part(0, law, pairs, 0, a, body, 0.2);
+  parts.build_part(1, law, pairs, b, pairs.size(), body, 0.2);
+  EXPECT_THROW(parts.join(), std::logic_error);
 }

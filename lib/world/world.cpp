@@ -251,6 +251,7 @@ void World::fixed_step() {
   bodies_.resize(n);
   worst_.resize(blocks_of(n));
   std::atomic<bool> moved{false};
+  bool features_due = false;  // written in a `single`, read after its barrier
   const auto phases = [&] {
     const bool timed = omp_get_thread_num() == 0;
     const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
@@ -279,8 +280,19 @@ void World::fixed_step() {
       if (stale || was_moved) {
 #pragma omp single
         {
-          refresh_neighbours(was_moved);  // timed with the barrier, above
+          features_due = refresh_table(was_moved) && feature_lists_;  // timed with the barrier, above
           size_force_arrays();
+          if (features_due) features_.begin(contacts_.pairs().size(), omp_get_num_threads());
+        }
+        // Law B's feature lists: each thread those of its own pairs (most of
+        // a rebuild; measured: the other thread's longest wait).
+        if (features_due) {
+          const std::size_t first = std::min(n, static_cast<std::size_t>(first_block) * kBlock);
+          const std::size_t end = std::min(n, static_cast<std::size_t>(end_block) * kBlock);
+          build_features(omp_get_thread_num(), contacts_.first_as_i(first), contacts_.first_as_i(end));
+#pragma omp barrier
+#pragma omp single
+          features_.join();
         }
       } else {
 #pragma omp single nowait
@@ -405,19 +417,39 @@ void World::update_neighbours(bool moved) {
 }
 
 void World::refresh_neighbours(bool moved) {
-  if (verlet_.needs_rebuild(particles_, moved) || walls_advanced()) rebuild_neighbours();
+  if (refresh_table(moved)) build_all_features();
+}
+
+bool World::refresh_table(bool moved) {
+  if (!verlet_.needs_rebuild(particles_, moved) && !walls_advanced()) return false;
+  rebuild_table();
+  return true;
 }
 
 void World::rebuild_neighbours() {
+  rebuild_table();
+  build_all_features();
+}
+
+void World::rebuild_table() {
   verlet_.build(particles_, candidates_);
   contacts_.rebuild(candidates_, particles_.size());
   find_near_walls();
+}
+
+void World::build_all_features() {
   if (!feature_lists_) return;
+  features_.begin(contacts_.pairs().size(), 1);
+  build_features(0, 0, contacts_.pairs().size());
+  features_.join();
+}
+
+void World::build_features(int part, std::size_t first, std::size_t end) {
   std::visit(
       [&](const auto& law) {
         if constexpr (std::decay_t<decltype(law)>::kFeatureLists)
-          features_.build(law.normal(), std::span<const PairContact>(contacts_.pairs()),
-                          [&](std::uint32_t i) { return body(i); }, verlet_.skin());
+          features_.build_part(part, law.normal(), std::span<const PairContact>(contacts_.pairs()), first, end,
+                               [&](std::uint32_t i) { return body(i); }, verlet_.skin());
       },
       law_);
 }

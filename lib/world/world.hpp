@@ -136,6 +136,14 @@ class World {
   void update_neighbours(bool moved);
   void refresh_neighbours(bool moved);  // update_neighbours untimed
   void rebuild_neighbours();
+  // The parts of a rebuild: the candidate pairs, the contact table and the
+  // walls in reach (refresh_table: if due; true when rebuilt), then law B's
+  // feature lists, all on this thread or of the table's pairs [first, end)
+  // as part `part` (FeatureLists::begin, build_part, join).
+  bool refresh_table(bool moved);
+  void rebuild_table();
+  void build_all_features();
+  void build_features(int part, std::size_t first, std::size_t end);
   // The stability scan: each block's worst particle, then the verdict (throws
   // InstabilityError).
   void find_worst();
