@@ -58,8 +58,11 @@ if(SPRAT_MARCH STREQUAL "auto")
 endif()
 if(SPRAT_MARCH)
   add_compile_options(-march=${SPRAT_MARCH})
+  set(SPRAT_MARCH_SHOWN "${SPRAT_MARCH}")  # also in `sprat --version` (apps/build_info.hpp.in)
+else()
+  set(SPRAT_MARCH_SHOWN "baseline")
 endif()
-message(STATUS "sprat: -march=${SPRAT_MARCH} (empty: the compiler's baseline)")
+message(STATUS "sprat: -march=${SPRAT_MARCH_SHOWN}")
 
 # Sanitizers apply to every target of this project (the libraries, the app,
 # the tests), not to the prebuilt dependencies. -fno-sanitize-recover makes

@@ -4,12 +4,8 @@ add_executable(sprat
   bench.cpp
   signals.cpp
 )
-# build_info.hpp: the version, compiler, build type and instruction set.
-if(SPRAT_MARCH)
-  set(SPRAT_MARCH_SHOWN "${SPRAT_MARCH}")
-else()
-  set(SPRAT_MARCH_SHOWN "baseline")
-endif()
+# build_info.hpp: the version, compiler, build type and instruction set
+# (SPRAT_MARCH_SHOWN: the top-level CMakeLists.txt).
 configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.hpp @ONLY)
 target_include_directories(sprat PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sprat PRIVATE sprat_lib CLI11::CLI11 fmt::fmt sprat_warnings)
