@@ -1,5 +1,7 @@
 """Section 3: the ratcheting rate against the time step (law A, gear5)."""
+import csv
 import math
+import os
 
 import numpy as np
 
@@ -17,6 +19,32 @@ PAPER = [
 TOLERANCE = 0.03
 
 
+def _steps_per_cycle(case):
+    """Steps of the case's first cycle (timing.csv), or None."""
+    try:
+        with open(os.path.join(case.dir, "timing.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        return float(rows[0]["steps"]) if rows else None
+    except (OSError, KeyError, ValueError):
+        return None
+
+
+def _scene_step_case(cases, like):
+    """The load case at the scene's own Δt (no dt_factor) with the time-step cases' amplitude, period, seed and
+    preparation, with Δt / √(m_min/k_n) from its steps per cycle against `like`'s (the same period): the Δt the
+    other figures use, shown beside the time-step cases (not in the criterion: Table 1's 2.5 µs is ≈ 0.152)."""
+    steps = _steps_per_cycle(like)
+    for c in done(cases, kind="ratchet", model=like.model):
+        p = c.params
+        if ("dt_factor" in p or p.get("preparation_mu") is not None or c.seed != like.seed
+                or p["amplitude"] != like.params["amplitude"] or p["t0_ts"] != like.params["t0_ts"]):
+            continue
+        own = _steps_per_cycle(c)
+        if steps and own:
+            return c, like.params["dt_factor"] * steps / own
+    return None, None
+
+
 def plot(cases, out_dir):
     cs = sorted(done(cases, tag="timestep", kind="ratchet"), key=lambda c: c.params["dt_factor"])
     if len(cs) < 2:
@@ -31,7 +59,16 @@ def plot(cases, out_dir):
     r = np.array([x.slope for x in fits])
     se = np.array([x.slope_error for x in fits])
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.errorbar(f, r, yerr=np.where(np.isfinite(se), se, 0), fmt="o-", capsize=3)
+    ax.errorbar(f, r, yerr=np.where(np.isfinite(se), se, 0), fmt="o-", capsize=3, label="time-step cases")
+    scene_case, scene_factor = _scene_step_case(cases, cs[0])
+    scene_text = ""
+    if scene_case is not None:
+        x = rate_fit(scene_case, cycles=shared)
+        ax.errorbar([scene_factor], [x.slope], yerr=[x.slope_error if np.isfinite(x.slope_error) else 0], fmt="s",
+                    color="C1", capsize=3, label=f"the scene's Δt ({scene_factor:.3f})")
+        ax.legend(fontsize=8)
+        scene_text = (f"; the scene's own Δt = {scene_factor:.3f} √(m_min/k_n) ({scene_case.name}, not in the "
+                      f"criterion): {fmt(x.slope)}")
     ax.set_xlabel("Δt / √(m_min/k_n)")
     ax.set_ylabel("Δγ/ΔN")
     ax.axvline(0.15, color="k", ls=":", lw=0.8)
@@ -50,7 +87,7 @@ def plot(cases, out_dir):
     return [Target("timestep.rate", "rate changes < 3 % for Δt < 0.15 √(m_min/k_n)", st,
                    ", ".join(f"{a:g}: {fmt(b)}" for a, b in zip(f, r)) +
                    f"; largest change from Δt = {f[0]:g}: {100 * worst:.1f} % (2 σ: {200 * noise:.1f} %); "
-                   f"{window_text(cs, shared)}",
+                   f"{window_text(cs, shared)}{scene_text}",
                    "|r(Δt)/r(Δt_min) − 1| ≤ 3 % for every Δt ≤ 0.15 √(m_min/k_n)",
                    "the paper's own 3 %; INCONCLUSIVE when the rates' noise is larger", model="lawA-cs",
                    value=worst)]
