@@ -1,7 +1,5 @@
 """Section 3: the ratcheting rate against the time step (law A, gear5)."""
-import csv
 import math
-import os
 
 import numpy as np
 
@@ -20,13 +18,9 @@ TOLERANCE = 0.03
 
 
 def _steps_per_cycle(case):
-    """Steps of the case's first cycle (timing.csv), or None."""
-    try:
-        with open(os.path.join(case.dir, "timing.csv"), newline="") as f:
-            rows = list(csv.DictReader(f))
-        return float(rows[0]["steps"]) if rows else None
-    except (OSError, KeyError, ValueError):
-        return None
+    """Steps of the case's first cycle (its timing.csv), or None."""
+    steps = case.timing().get("steps", [])
+    return float(steps[0]) if len(steps) else None
 
 
 def _scene_step_case(cases, like):
