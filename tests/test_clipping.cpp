@@ -789,27 +789,52 @@ TEST(Clipping, RandomPairsMatchExactBooleanOperations) {
   err.print("random");
 }
 
-// intersect_convex's sign-matrix fast path traces the chase's own cycle from
-// the chase's first crossing: the same bits, so switching paths (a sign within
-// its error bound sends a pair to the chase) never moves a simulation.
-TEST(Clipping, FastPathGivesTheChaseBitForBit) {
+// intersect_convex's sign-matrix fast path traces the chase's own cycle, from
+// another first point: the same corners and crossings bit for bit, in the same
+// cyclic order (the crossings' pairing kept), and area and centroid, summed
+// about that first point, within rounding — so switching paths (a sign within
+// its error bound sends a pair to the chase) moves a simulation by rounding
+// only. The bounds: the area's rounding, a few ulps of the size squared; the
+// centroid's, up to the estimate above which finalize refines a thin overlap
+// in double-double (1e-13 of the size) for each of the two.
+TEST(Clipping, FastPathTracesTheChasesCycle) {
   Generator g(31);
-  int compared = 0;
+  int compared = 0, rotated = 0;
+  double worst_area = 0, worst_centroid = 0;
+  // The offset r with b[k] = a[(k + r) % count] for every k, or -1.
+  const auto rotation = [](const auto& a, const auto& b, int count, int step) {
+    for (int r = 0; r < std::max(count, 1); r += step) {
+      bool same = true;
+      for (int k = 0; k < count && same; ++k) same = b[k] == a[(k + r) % count];
+      if (same) return r;
+    }
+    return -1;
+  };
   for (int trial = 0; trial < 20000 && !::testing::Test::HasFailure(); ++trial) {
     const auto [P, Q] = random_pair(g);
     const Overlap fast = sprat::intersect_convex(P, Q);
     Overlap chased;
     ASSERT_TRUE(sprat::detail::intersect_convex_chase(P, Q, chased));
-    EXPECT_EQ(fast.area, chased.area) << "trial " << trial;
-    EXPECT_EQ(fast.centroid, chased.centroid) << "trial " << trial;
     ASSERT_EQ(fast.vertex_count, chased.vertex_count) << "trial " << trial;
-    for (int k = 0; k < fast.vertex_count; ++k) EXPECT_EQ(fast.vertices[k], chased.vertices[k]) << "trial " << trial;
     ASSERT_EQ(fast.crossing_count, chased.crossing_count) << "trial " << trial;
-    for (int k = 0; k < fast.crossing_count; ++k) EXPECT_EQ(fast.crossings[k], chased.crossings[k]) << "trial " << trial;
-    EXPECT_EQ(sprat::contact_line(fast), sprat::contact_line(chased));
+    const int r = rotation(chased.vertices, fast.vertices, fast.vertex_count, 1);
+    EXPECT_GE(r, 0) << "trial " << trial << ": not the chase's corners in the chase's order";
+    EXPECT_GE(rotation(chased.crossings, fast.crossings, fast.crossing_count, 2), 0)
+        << "trial " << trial << ": not the chase's crossings, paired alike";
+    const double size = std::min(size_of(P), size_of(Q));
+    const double area_error = std::abs(fast.area - chased.area) / (size * size);
+    const double centroid_error = (fast.centroid - chased.centroid).norm() / size;
+    EXPECT_LE(area_error, 1e-14) << "trial " << trial;
+    EXPECT_LE(centroid_error, 2e-13) << "trial " << trial;
+    EXPECT_LE((sprat::contact_line(fast) - sprat::contact_line(chased)).norm(), 1e-14 * size) << "trial " << trial;
+    worst_area = std::max(worst_area, area_error), worst_centroid = std::max(worst_centroid, centroid_error);
     compared += fast.area > 0;
+    rotated += r > 0;
   }
   EXPECT_GT(compared, 15000);
+  EXPECT_GT(rotated, 1000) << "the first points should differ often (else this tests little)";
+  std::printf("fast path against the chase: area %.2g, centroid %.2g of the size (worst); %d of %d cycles rotated\n",
+              worst_area, worst_centroid, rotated, compared);
 }
 
 TEST(Clipping, SutherlandHodgmanFallbackMatchesToo) {

@@ -796,36 +796,19 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
     return MatrixResult::kTraced;
   }
 
-  // Start where the chase meets its first crossing, so that the trace is the
-  // chase's own cycle from the same point and area, centroid and contact
-  // line come out bit for bit as the chase's (the fallback and the tests'
-  // reference): from the facing edges, the chase's advance rule on the
-  // signs above and the (filtered) turn of the two edges.
-  // In the frame the chase runs in: the facing edges come from rounded
-  // means. (Not a structured binding: the lambda below captures these, which
-  // Clang before 16 refuses for bindings.)
+  // Start at the entry of P into Q on the lowest such Q edge. (The chase's
+  // own first crossing, found by replaying its advance from the facing
+  // edges, gave the chase's bits; it cost 12 % of a touching pair, and the
+  // two paths now differ only in the point area and centroid are summed
+  // about: rounding.) Crossings are computed in the frame local() returns.
   const std::pair<std::span<const Vec2>, std::span<const Vec2>> moved = local();
   const std::span<const Vec2> P_local = moved.first, Q_local = moved.second;
-  const Vec2 p_centre = vertex_mean(P_local), towards_q = vertex_mean(Q_local) - p_centre;
-  int i = support(P_local, towards_q), j = support(Q_local, Vec2(-towards_q));
-  for (int step = 0;; ++step) {
-    if (step > 2 * (n + m)) return MatrixResult::kUnsure;
-    const int i1 = i == 0 ? n - 1 : i - 1, j1 = j == 0 ? m - 1 : j - 1;
-    const std::uint32_t p_sides = q_column(j), q_sides = p_column(i);
-    if (unsure) return MatrixResult::kUnsure;
-    const bool side_a = (p_sides >> i) & 1, side_b = (q_sides >> j) & 1;
-    if (side_a != static_cast<bool>((p_sides >> i1) & 1) && side_b != static_cast<bool>((q_sides >> j1) & 1)) break;
-    const Vec2 &pa1 = P_local[i1], &pa = P_local[i], &qb1 = Q_local[j1], &qb = Q_local[j];
-    const double left = (pa.x() - pa1.x()) * (qb.y() - qb1.y()), right = (pa.y() - pa1.y()) * (qb.x() - qb1.x());
-    const double turn = left - right;
-    if (!(std::abs(turn) > kDetErrorBound * (std::abs(left) + std::abs(right)))) return MatrixResult::kUnsure;
-    if (turn > 0 ? side_b : !side_a)
-      i = i + 1 == n ? 0 : i + 1;
-    else
-      j = j + 1 == m ? 0 : j + 1;
-  }
+  int i = -1, j = -1;
+  for (std::uint32_t e = q_edges; e != 0 && i < 0; e &= e - 1)
+    if (const int edge = std::countr_zero(e); entry_p[edge] >= 0) j = edge, i = entry_p[edge];
+  if (i < 0) return MatrixResult::kUnsure;  // crossings but no entry: not convex
   const int first_i = i, first_j = j;
-  bool on_p = (q_column(j) >> i) & 1;  // P enters Q at the first crossing
+  bool on_p = true;  // P enters Q at the first crossing
   const auto emit_crossing = [&](bool enters_q) {
     const Crossing x =
         crossing_point(P_local[i == 0 ? n - 1 : i - 1], P_local[i], Q_local[j == 0 ? m - 1 : j - 1], Q_local[j], 1, 1, 1, 1);

@@ -8,8 +8,9 @@
 // vertices, every vertex–edge sign clear of its rounding bound, i.e. all but
 // nearly degenerate contacts): the 2nm signs as bit masks, computed without
 // data-dependent branches, give the crossings directly, and the overlap is
-// traced from them, starting where the chase would: the same result, bit for
-// bit, at about half the cost (clipping.cpp, matrix_trace).
+// traced from them: the chase's points in the chase's order, from another
+// first point (area and centroid differ by rounding), at about half the
+// cost (clipping.cpp, matrix_trace).
 //
 // Robustness: every decision (side of a line, do two edges cross) is an exact
 // sign (floating-point filter, exact fallback), evaluated on a symbolically
