@@ -56,10 +56,28 @@ void count_touching(benchmark::State& state) {
   state.counters["touching"] = touching;
 }
 
-// intersect_convex over `pairs`, once per iteration.
+// intersect_convex over `pairs`, once per iteration, with each polygon's
+// coordinate lanes made beforehand, as World::step makes them once per grain
+// and step (made per call they were ≈ 9 % of a touching pair).
 void time_pairs(benchmark::State& state, const std::vector<std::pair<Poly, Poly>>& pairs) {
+  std::vector<double> coordinates;
+  for (const auto& [P, Q] : pairs) coordinates.resize(coordinates.size() + 2 * (sprat::lane_count(P.size()) + sprat::lane_count(Q.size())));
+  std::vector<std::pair<sprat::VertexLanes, sprat::VertexLanes>> lanes;
+  double* next = coordinates.data();
+  const auto make = [&](const Poly& V) {
+    const std::size_t count = sprat::lane_count(V.size());
+    const sprat::VertexLanes made = sprat::make_vertex_lanes(V, next, next + count);
+    next += 2 * count;
+    return made;
+  };
+  for (const auto& [P, Q] : pairs) {
+    const sprat::VertexLanes p = make(P);
+    lanes.emplace_back(p, make(Q));
+  }
   for (auto _ : state)
-    for (const auto& [P, Q] : pairs) benchmark::DoNotOptimize(sprat::intersect_convex(P, Q).area);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      benchmark::DoNotOptimize(
+          sprat::intersect_convex(pairs[k].first, pairs[k].second, lanes[k].first, lanes[k].second).area);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(pairs.size()));
 }
 

@@ -182,10 +182,36 @@ struct PointDD {
   TwoDouble x, y;
 };
 
+// num / den (den.hi ≠ 0) to double-double by one Newton correction of the
+// plain quotient t0 (relative error a few u): the residual num − t0 den in
+// double-double, divided by den, is t − t0 to a relative few u, so t0 plus it
+// is good to ~u². One division where dd_div chains three (the crossings of
+// nearly parallel edges, 17 % of a Table-1 packing's, were latency-bound on
+// them).
+inline TwoDouble dd_quotient(const TwoDouble& num, const TwoDouble& den) {
+  const double inverse = 1 / den.hi;
+  const double t0 = num.hi * inverse;
+  const TwoDouble residual = dd_add(num, dd_neg(dd_mul(den, {t0, 0.0})));
+  return quick_two_sum(t0, residual.hi * inverse);
+}
+
 // Below this |sin| of the angle between two edges (relative to the products'
 // size) the crossing is computed in double-double; above it the plain formula
 // is accurate to ~1e-14 of the polygon size.
 constexpr double kWellConditioned = 1.0 / 32.0;
+
+// The parameter t of the crossing p1 + t e, e = p2 − p1, of lines p1p2 and
+// q1q2 in double-double, and e (exact); false for parallel lines.
+bool crossing_parameter_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2, TwoDouble& t,
+                           TwoDouble& ex, TwoDouble& ey) {
+  ex = dd_diff(p2.x(), p1.x()), ey = dd_diff(p2.y(), p1.y());
+  const TwoDouble dx = dd_diff(q2.x(), q1.x()), dy = dd_diff(q2.y(), q1.y());
+  const TwoDouble wx = dd_diff(q1.x(), p1.x()), wy = dd_diff(q1.y(), p1.y());
+  const TwoDouble den = dd_add(dd_mul(ex, dy), dd_neg(dd_mul(ey, dx)));
+  if (den.hi == 0) return false;
+  t = dd_quotient(dd_add(dd_mul(wx, dy), dd_neg(dd_mul(wy, dx))), den);
+  return true;
+}
 
 // Parameter t of the intersection p1 + t (p2 − p1) of lines p1p2 and q1q2.
 double crossing_parameter(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
@@ -194,32 +220,14 @@ double crossing_parameter(const Vec2& p1, const Vec2& p2, const Vec2& q1, const 
   const double den = left - right;
   if (std::abs(den) >= kWellConditioned * (std::abs(left) + std::abs(right)))
     return (w.x() * d.y() - w.y() * d.x()) / den;
-  const TwoDouble ex = dd_diff(p2.x(), p1.x()), ey = dd_diff(p2.y(), p1.y());
-  const TwoDouble dx = dd_diff(q2.x(), q1.x()), dy = dd_diff(q2.y(), q1.y());
-  const TwoDouble wx = dd_diff(q1.x(), p1.x()), wy = dd_diff(q1.y(), p1.y());
-  const TwoDouble den_dd = dd_add(dd_mul(ex, dy), dd_neg(dd_mul(ey, dx)));
-  if (den_dd.hi == 0) return 0;  // parallel: only reachable from the fallback
-  const TwoDouble num_dd = dd_add(dd_mul(wx, dy), dd_neg(dd_mul(wy, dx)));
-  return dd_div(num_dd, den_dd).hi;
+  TwoDouble t, ex, ey;
+  return crossing_parameter_dd(p1, p2, q1, q2, t, ex, ey) ? t.hi : 0;  // parallel: only from the fallback
 }
 
 // The same crossing in double-double, for the area of thin overlaps.
 PointDD crossing_point_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
-  const TwoDouble ex = dd_diff(p2.x(), p1.x()), ey = dd_diff(p2.y(), p1.y());
-  const TwoDouble dx = dd_diff(q2.x(), q1.x()), dy = dd_diff(q2.y(), q1.y());
-  const TwoDouble wx = dd_diff(q1.x(), p1.x()), wy = dd_diff(q1.y(), p1.y());
-  const TwoDouble den = dd_add(dd_mul(ex, dy), dd_neg(dd_mul(ey, dx)));
-  if (den.hi == 0) return {{p1.x(), 0.0}, {p1.y(), 0.0}};
-  const TwoDouble num = dd_add(dd_mul(wx, dy), dd_neg(dd_mul(wy, dx)));
-  // t = num / den to double-double by one Newton correction of the plain
-  // quotient t0 (relative error a few u): the residual num − t0 den in
-  // double-double, divided by den, is t − t0 to a relative few u, so t0 plus
-  // it is good to ~u². One division where dd_div chains three (the refined
-  // corners were latency-bound on them).
-  const double inverse = 1 / den.hi;
-  const double t0 = num.hi * inverse;
-  const TwoDouble residual = dd_add(num, dd_neg(dd_mul(den, {t0, 0.0})));
-  const TwoDouble t = quick_two_sum(t0, residual.hi * inverse);
+  TwoDouble t, ex, ey;
+  if (!crossing_parameter_dd(p1, p2, q1, q2, t, ex, ey)) return {{p1.x(), 0.0}, {p1.y(), 0.0}};
   return {dd_add({p1.x(), 0.0}, dd_mul(t, ex)), dd_add({p1.y(), 0.0}, dd_mul(t, ey))};
 }
 
