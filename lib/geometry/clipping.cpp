@@ -197,8 +197,11 @@ inline TwoDouble dd_quotient(const TwoDouble& num, const TwoDouble& den) {
 
 // Below this |sin| of the angle between two edges (relative to the products'
 // size) the crossing is computed in double-double; above it the plain formula
-// is accurate to ~1e-14 of the polygon size.
-constexpr double kWellConditioned = 1.0 / 32.0;
+// is accurate to ~256 u ≈ 6e-14 of the polygon size (a thin overlap's corners
+// are refined in double-double anyway). Measured on a Table-1 packing's
+// touching pairs: 17 % of the crossings below 1/32, 4.7 % below 1/256, 0.25 %
+// below 1/2048; from 1/32 to 1/256 those pairs took 5 % less time.
+constexpr double kWellConditioned = 1.0 / 256.0;
 
 // The parameter t of the crossing p1 + t e, e = p2 − p1, of lines p1p2 and
 // q1q2 in double-double, and e (exact); false for parallel lines.
