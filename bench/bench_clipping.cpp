@@ -66,7 +66,7 @@ void time_pairs(benchmark::State& state, const std::vector<std::pair<Poly, Poly>
   double* next = coordinates.data();
   const auto make = [&](const Poly& V) {
     const std::size_t count = sprat::lane_count(V.size());
-    const sprat::VertexLanes made = sprat::make_vertex_lanes(V, next, next + count);
+    sprat::VertexLanes made = sprat::make_vertex_lanes(V, next, next + count);
     next += 2 * count;
     return made;
   };
