@@ -61,7 +61,8 @@ void count_touching(benchmark::State& state) {
 // and step (made per call they were ≈ 9 % of a touching pair).
 void time_pairs(benchmark::State& state, const std::vector<std::pair<Poly, Poly>>& pairs) {
   std::vector<double> coordinates;
-  for (const auto& [P, Q] : pairs) coordinates.resize(coordinates.size() + 2 * (sprat::lane_count(P.size()) + sprat::lane_count(Q.size())));
+  for (const auto& [P, Q] : pairs)
+    coordinates.resize(coordinates.size() + 2 * (sprat::lane_count(P.size()) + sprat::lane_count(Q.size())));
   std::vector<std::pair<sprat::VertexLanes, sprat::VertexLanes>> lanes;
   double* next = coordinates.data();
   const auto make = [&](const Poly& V) {
