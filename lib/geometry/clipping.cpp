@@ -397,11 +397,9 @@ bool finalize(const Trace& trace, Overlap& out, const Refine& refine, double siz
   for (int i = 0; i < k && first_entry < 0; ++i)
     if (trace.follows_p[i] && !trace.follows_p[i == 0 ? k - 1 : i - 1]) first_entry = i;
   if (first_entry < 0) return true;  // one boundary throughout: containment
-  for (int j = 0; j < k; ++j) {
-    const int i = (first_entry + j) % k;
+  for (int j = 0, i = first_entry; j < k; ++j, i = i + 1 == k ? 0 : i + 1)  // no division per point
     if (trace.follows_p[i] != trace.follows_p[i == 0 ? k - 1 : i - 1])
       out.crossings[out.crossing_count++] = trace.point[i];
-  }
   return true;
 }
 
