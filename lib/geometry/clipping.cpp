@@ -661,17 +661,23 @@ inline Lanes load_lanes(const double* p) {
 inline Lanes abs_lanes(Lanes v) { return std::bit_cast<Lanes>(std::bit_cast<LaneBits>(v) & INT64_MAX); }
 
 // Bit k set ⇔ B[k] is strictly left of the directed edge a1→a2, by the
-// filter of det_sign (same expression, same bound: certain signs are the
-// exact ones); `unsure` set when some sign is within its bound (or NaN).
-inline std::uint32_t left_mask(const Vec2& a1, const Vec2& a2, const SoaPolygon& B, bool& unsure) {
+// filter of det_sign (same expression; certain signs are the exact ones);
+// `unsure` set when some sign is within its bound (or NaN). The bound is
+// semi-static, one per edge: a1 and every B[k] lie in a box of extent
+// `extent` (both polygons' box), so by the monotonicity of rounding
+// fl(|left|) + fl(|right|) ≤ fl(|dx| extent.y + |dy| extent.x) for every k,
+// and det_sign's bound on that sum bounds every sign's error (a few signs
+// more than det_sign's are unsure; measured: the per-sign bound was a
+// quarter of the mask's work).
+inline std::uint32_t left_mask(const Vec2& a1, const Vec2& a2, const SoaPolygon& B, const Vec2& extent, bool& unsure) {
   const double dx = a2.x() - a1.x(), dy = a2.y() - a1.y();
   const double ax = a1.x(), ay = a1.y();
+  const double bound = kDetErrorBound * (std::abs(dx) * extent.y() + std::abs(dy) * extent.x());
   LaneBits bits = {0, 0}, weight = {1, 2}, certain = {-1, -1};
   for (int k = 0; k < B.padded; k += 2) {
     const Lanes left = dx * (load_lanes(B.y + k) - ay);
     const Lanes right = dy * (load_lanes(B.x + k) - ax);
     const Lanes det = left - right;
-    const Lanes bound = kDetErrorBound * (abs_lanes(left) + abs_lanes(right));
     bits |= (det > bound) & weight;
     certain &= abs_lanes(det) > bound;
     weight <<= 2;
@@ -719,12 +725,12 @@ std::uint32_t edges_meeting(const SoaPolygon& V, const Box& b) {
 // (left_mask), each computed when first asked for; `unsure` as left_mask's.
 class SignColumns {
  public:
-  SignColumns(std::span<const Vec2> edges_of, const SoaPolygon& vertices_of, bool& unsure)
-      : V_(edges_of), vertices_(vertices_of), unsure_(unsure) {}
+  SignColumns(std::span<const Vec2> edges_of, const SoaPolygon& vertices_of, const Vec2& extent, bool& unsure)
+      : V_(edges_of), vertices_(vertices_of), extent_(extent), unsure_(unsure) {}
   std::uint32_t operator()(int j) {
     if (!((have_ >> j) & 1)) {
       const int n = static_cast<int>(V_.size());
-      column_[static_cast<std::size_t>(j)] = left_mask(V_[j == 0 ? n - 1 : j - 1], V_[j], vertices_, unsure_);
+      column_[static_cast<std::size_t>(j)] = left_mask(V_[j == 0 ? n - 1 : j - 1], V_[j], vertices_, extent_, unsure_);
       have_ |= std::uint32_t{1} << j;
     }
     return column_[static_cast<std::size_t>(j)];
@@ -733,6 +739,7 @@ class SignColumns {
  private:
   std::span<const Vec2> V_;
   const SoaPolygon& vertices_;
+  Vec2 extent_;  // of a box holding both polygons
   bool& unsure_;
   std::array<std::uint32_t, kMatrixMax> column_;
   std::uint32_t have_ = 0;
@@ -754,7 +761,8 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   // vertices lie left of Q's edge j, p_column(i) which Q vertices lie left of
   // P's edge i.
   bool unsure = false;
-  SignColumns q_column{Q, p_soa, unsure}, p_column{P, q_soa, unsure};
+  const Vec2 extent = p_box.hi.cwiseMax(q_box.hi) - p_box.lo.cwiseMin(q_box.lo);  // rounded: see left_mask
+  SignColumns q_column{Q, p_soa, extent, unsure}, p_column{P, q_soa, extent, unsure};
 
   // Crossings, indexed by edge (head vertex): P's edge i leaves Q through Q's
   // edge exit_q[i]; P enters Q through Q's edge j on P's edge entry_p[j].
