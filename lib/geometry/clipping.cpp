@@ -598,8 +598,8 @@ bool chase(std::span<const Vec2> P, std::span<const Vec2> Q, double size, Overla
 //   1. Every vertex of P against each edge of Q that meets P's bounding box
 //      (only those can cross ∂P: a crossing lies in both polygons' boxes),
 //      and every vertex of Q against each such edge of P: the floating-point
-//      orientation with its error bound (the filter of det_sign, same
-//      arithmetic), as bit masks — column j: which P vertices lie left of
+//      orientation with an error bound (det_sign's arithmetic, one bound
+//      per column: left_mask), as bit masks — column j: which P vertices lie left of
 //      Q's edge j; other columns only where step 4 or a containment test
 //      asks (measured on Table 1: touching pairs −10 %). Straight-line code,
 //      no exact fallback: a sign within its bound (a vertex within ~1e-16 of
