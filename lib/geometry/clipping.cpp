@@ -203,11 +203,10 @@ inline TwoDouble dd_quotient(const TwoDouble& num, const TwoDouble& den) {
 // below 1/2048; from 1/32 to 1/256 those pairs took 5 % less time.
 constexpr double kWellConditioned = 1.0 / 256.0;
 
-// The parameter t of the crossing p1 + t e, e = p2 − p1, of lines p1p2 and
-// q1q2 in double-double, and e (exact); false for parallel lines.
-bool crossing_parameter_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2, TwoDouble& t,
-                           TwoDouble& ex, TwoDouble& ey) {
-  ex = dd_diff(p2.x(), p1.x()), ey = dd_diff(p2.y(), p1.y());
+// The parameter t of the crossing p1 + t (p2 − p1) of lines p1p2 and q1q2 in
+// double-double; false for parallel lines.
+bool crossing_parameter_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2, TwoDouble& t) {
+  const TwoDouble ex = dd_diff(p2.x(), p1.x()), ey = dd_diff(p2.y(), p1.y());
   const TwoDouble dx = dd_diff(q2.x(), q1.x()), dy = dd_diff(q2.y(), q1.y());
   const TwoDouble wx = dd_diff(q1.x(), p1.x()), wy = dd_diff(q1.y(), p1.y());
   const TwoDouble den = dd_add(dd_mul(ex, dy), dd_neg(dd_mul(ey, dx)));
@@ -223,15 +222,21 @@ double crossing_parameter(const Vec2& p1, const Vec2& p2, const Vec2& q1, const 
   const double den = left - right;
   if (std::abs(den) >= kWellConditioned * (std::abs(left) + std::abs(right)))
     return (w.x() * d.y() - w.y() * d.x()) / den;
-  TwoDouble t, ex, ey;
-  return crossing_parameter_dd(p1, p2, q1, q2, t, ex, ey) ? t.hi : 0;  // parallel: only from the fallback
+  TwoDouble t;
+  return crossing_parameter_dd(p1, p2, q1, q2, t) ? t.hi : 0;  // parallel: only from the fallback
+}
+
+// The point a + t (b − a) in double-double.
+PointDD point_along(const Vec2& a, const Vec2& b, const TwoDouble& t) {
+  return {dd_add({a.x(), 0.0}, dd_mul(t, dd_diff(b.x(), a.x()))),
+          dd_add({a.y(), 0.0}, dd_mul(t, dd_diff(b.y(), a.y())))};
 }
 
 // The same crossing in double-double, for the area of thin overlaps.
 PointDD crossing_point_dd(const Vec2& p1, const Vec2& p2, const Vec2& q1, const Vec2& q2) {
-  TwoDouble t, ex, ey;
-  if (!crossing_parameter_dd(p1, p2, q1, q2, t, ex, ey)) return {{p1.x(), 0.0}, {p1.y(), 0.0}};
-  return {dd_add({p1.x(), 0.0}, dd_mul(t, ex)), dd_add({p1.y(), 0.0}, dd_mul(t, ey))};
+  TwoDouble t;
+  if (!crossing_parameter_dd(p1, p2, q1, q2, t)) return {{p1.x(), 0.0}, {p1.y(), 0.0}};
+  return point_along(p1, p2, t);
 }
 
 // Crossing of P's edge p1→p2 with Q's edge q1→q2. An endpoint lying exactly
@@ -818,6 +823,8 @@ MatrixResult matrix_trace(std::span<const Vec2> P, std::span<const Vec2> Q, cons
   // edges, gave the chase's bits; it cost 12 % of a touching pair, and the
   // two paths now differ only in the point area and centroid are summed
   // about: rounding.) Crossings are computed in the frame local() returns.
+  // (Not a structured binding: the lambda below captures these, which Clang
+  // before 16 refuses for bindings.)
   const std::pair<std::span<const Vec2>, std::span<const Vec2>> moved = local();
   const std::span<const Vec2> P_local = moved.first, Q_local = moved.second;
   int i = -1, j = -1;
@@ -1096,9 +1103,7 @@ Overlap intersect_half_plane(std::span<const Vec2> P, const Vec2& n, double offs
     if (t.source[k] != Source::kLineCrossing) return NoRefinement{}(t, k);
     const Vec2 &a = P[t.edge_p[k]], &b = P[t.edge_q[k]];
     const TwoDouble va = plane_value(n, offset, a);
-    const TwoDouble along = dd_div(va, dd_add(va, dd_neg(plane_value(n, offset, b))));
-    return PointDD{dd_add({a.x(), 0.0}, dd_mul(along, dd_diff(b.x(), a.x()))),
-                   dd_add({a.y(), 0.0}, dd_mul(along, dd_diff(b.y(), a.y())))};
+    return point_along(a, b, dd_div(va, dd_add(va, dd_neg(plane_value(n, offset, b)))));
   };
   finalize(trace, out, refine, box_of(P).extent());
   return out;
