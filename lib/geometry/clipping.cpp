@@ -169,13 +169,6 @@ inline TwoDouble dd_mul(const TwoDouble& a, const TwoDouble& b) {
   p.lo += a.hi * b.lo + a.lo * b.hi;
   return quick_two_sum(p.hi, p.lo);
 }
-inline TwoDouble dd_div(const TwoDouble& a, const TwoDouble& b) {
-  const double q1 = a.hi / b.hi;
-  TwoDouble r = dd_add(a, dd_neg(dd_mul(b, {q1, 0.0})));
-  const double q2 = r.hi / b.hi;
-  r = dd_add(r, dd_neg(dd_mul(b, {q2, 0.0})));
-  return dd_add(quick_two_sum(q1, q2), {r.hi / b.hi, 0.0});
-}
 inline TwoDouble dd_diff(double a, double b) { return two_sum(a, -b); }  // exact
 
 struct PointDD {
@@ -185,9 +178,9 @@ struct PointDD {
 // num / den (den.hi ≠ 0) to double-double by one Newton correction of the
 // plain quotient t0 (relative error a few u): the residual num − t0 den in
 // double-double, divided by den, is t − t0 to a relative few u, so t0 plus it
-// is good to ~u². One division where dd_div chains three (the crossings of
-// nearly parallel edges, 17 % of a Table-1 packing's, were latency-bound on
-// them).
+// is good to ~u². One division where a double-double division by long
+// division chains three (the crossings of nearly parallel edges, 17 % of a
+// Table-1 packing's, were latency-bound on them).
 inline TwoDouble dd_quotient(const TwoDouble& num, const TwoDouble& den) {
   const double inverse = 1 / den.hi;
   const double t0 = num.hi * inverse;
@@ -1103,7 +1096,7 @@ Overlap intersect_half_plane(std::span<const Vec2> P, const Vec2& n, double offs
     if (t.source[k] != Source::kLineCrossing) return NoRefinement{}(t, k);
     const Vec2 &a = P[t.edge_p[k]], &b = P[t.edge_q[k]];
     const TwoDouble va = plane_value(n, offset, a);
-    return point_along(a, b, dd_div(va, dd_add(va, dd_neg(plane_value(n, offset, b)))));
+    return point_along(a, b, dd_quotient(va, dd_add(va, dd_neg(plane_value(n, offset, b)))));
   };
   finalize(trace, out, refine, box_of(P).extent());
   return out;
