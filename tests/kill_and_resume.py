@@ -97,12 +97,16 @@ def kill_at_random(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
 
 def kill_fresh_run(cmd, delay_range, rng, folder, sig=signal.SIGKILL):
     """kill_at_random on a fresh run; when the run ended before the signal (the machine is
-    shared, so run times vary), it starts again with the delays halved, up to 6 times."""
+    shared, so run times vary), it starts again with the delays halved, up to 6 times. So it
+    does when a SIGINT or SIGTERM came after the cycles but before the process ended: sprat
+    keeps their default effect outside the cycles (apps/signals.hpp), so it died of it
+    (seen once in a CI run beside a build: "SIGINT: exit -2"); a run that never handles the
+    signal dies of it every time and still fails the caller's check."""
     lo, hi = delay_range
     for _ in range(6):
         shutil.rmtree(folder, ignore_errors=True)
         code, err, killed = kill_at_random(cmd, (lo, hi), rng, folder, sig)
-        if killed:
+        if killed and not (sig != signal.SIGKILL and code == -sig):
             break
         lo, hi = lo / 2, hi / 2
     return code, err, killed
