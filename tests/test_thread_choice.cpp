@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <functional>
 
 namespace sprat {
@@ -83,6 +85,34 @@ TEST(ThreadChoice, LosingProbesBackOff) {
     return s;
   });
   EXPECT_LT(total / calls, 1.03) << "probes of the slow mode cost more than 3 %";
+}
+
+// A caller that lets a settled call cover up to 16 steps (World::advance)
+// sees the same choices, counted in steps: it follows the faster mode, and
+// where threads lose by 10× the probes still cost under 3 %; most steps run
+// in long calls.
+TEST(ThreadChoice, CallsOfSeveralStepsCountAsThatManyCalls) {
+  const auto run = [](ThreadChoice& c, std::uint64_t steps, const std::function<double(bool)>& per_step,
+                      double& total, std::uint64_t& calls) {
+    std::uint64_t threaded_late = 0;
+    for (std::uint64_t k = 0; k < steps;) {
+      const bool t = c.pick();
+      const std::uint64_t n = std::min(c.steps_for(16), steps - k);
+      c.record(per_step(t) * static_cast<double>(n), n);
+      total += per_step(t) * static_cast<double>(n);
+      if (k >= steps / 2 && t) threaded_late += n;
+      k += n, ++calls;
+    }
+    return static_cast<double>(threaded_late) / (static_cast<double>(steps) / 2);
+  };
+  ThreadChoice two_win, one_wins;
+  double total = 0;
+  std::uint64_t calls = 0;
+  EXPECT_GT(run(two_win, 100000, [](bool t) { return t ? 0.55 : 1.0; }, total, calls), 0.95);
+  EXPECT_LT(static_cast<double>(calls), 100000 / 8.0) << "calls do not cover several steps";
+  total = 0, calls = 0;
+  EXPECT_LT(run(one_wins, 100000, [](bool t) { return t ? 10.0 : 1.0; }, total, calls), 0.05);
+  EXPECT_LT(total / 100000, 1.03) << "probes of the slow mode cost more than 3 %";
 }
 
 }  // namespace

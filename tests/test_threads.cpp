@@ -24,7 +24,10 @@ namespace {
 // stir: every grain starts at 1 % of a cell per step in its own direction,
 // so that the neighbour list is rebuilt inside the step (twice or more) (a
 // fixed step rebuilds on one thread inside its parallel region).
-std::vector<Vec2> run(const std::string& law, int threads, int steps, bool stir = false) {
+// advance: the steps as one World::advance (threads kept in one region for
+// many steps) with the walls' stress loaded step by step, against step()
+// calls with the same loading between them.
+std::vector<Vec2> run(const std::string& law, int threads, int steps, bool stir = false, bool advance = false) {
   omp_set_num_threads(threads);
   Scene s;
   SampleSettings sample;
@@ -44,7 +47,23 @@ std::vector<Vec2> run(const std::string& law, int threads, int steps, bool stir 
     }
   const std::uint64_t builds = w.neighbour_builds();
   const double start = omp_get_wtime();
-  for (int k = 0; k < steps; ++k) w.step();
+  if (advance) {
+    w.walls().hold_all(false);
+    const auto load = [&w](std::uint64_t k) {
+      const double p = 1e3 * (1.0 + 0.1 * static_cast<double>(k));
+      w.walls().set_stress(p, 1.5 * p);
+    };
+    if (threads == 1) {
+      for (int k = 0; k < steps; ++k) {
+        load(static_cast<std::uint64_t>(k));
+        w.step();
+      }
+    } else {
+      w.advance(static_cast<std::uint64_t>(steps), load);
+    }
+  } else {
+    for (int k = 0; k < steps; ++k) w.step();
+  }
   std::printf("%d thread(s): %.1f steps/s (%zu particles; informational, the machine is shared)\n", threads,
               steps / (omp_get_wtime() - start), w.particles().size());
   int touching = 0, on_walls = 0;
@@ -71,8 +90,8 @@ INSTANTIATE_TEST_SUITE_P(Laws, Threads, ::testing::Values("overlap_area", "spher
 
 namespace {
 // The state after 30 steps on one thread and on two: the same bits.
-void expect_same_bits(const std::string& law, bool stir) {
-  const std::vector<Vec2> one = run(law, 1, 30, stir), two = run(law, 2, 30, stir);
+void expect_same_bits(const std::string& law, bool stir, bool advance = false, int steps = 30) {
+  const std::vector<Vec2> one = run(law, 1, steps, stir, advance), two = run(law, 2, steps, stir, advance);
   ASSERT_EQ(one.size(), two.size());
   std::size_t differ = 0;
   for (std::size_t k = 0; k < one.size(); ++k) differ += one[k] != two[k];
@@ -83,3 +102,7 @@ void expect_same_bits(const std::string& law, bool stir) {
 TEST_P(Threads, OneAndTwoThreadsGiveTheSameBits) { expect_same_bits(GetParam(), false); }
 
 TEST_P(Threads, RebuildsInsideTheStepGiveTheSameBits) { expect_same_bits(GetParam(), true); }
+
+// 60 steps: past the choice's warm-up (single steps), so that most run in
+// calls of many steps, with rebuilds inside them.
+TEST_P(Threads, AdvanceWithWallLoadingGivesTheBitsOfSingleSteps) { expect_same_bits(GetParam(), true, true, 60); }

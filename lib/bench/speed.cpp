@@ -75,7 +75,7 @@ SpeedCase run_case(const Scene& packing, const SpeedSettings& s, const std::stri
   World w = World::from_scene(run);
   w.walls().hold_all(true);
   w.initialise();
-  for (int k = 0; k < r.warmup; ++k) w.step();
+  w.advance(static_cast<std::uint64_t>(r.warmup));
   const double heap1 = heap_in_use();
   const auto nd = static_cast<double>(n);
   r.bytes_per_particle = heap1 > heap0 ? (heap1 - heap0) / nd : 0.0;

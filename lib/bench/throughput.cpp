@@ -273,7 +273,7 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.phi_interior = interior_fraction(w, s.interior_margin * s.core_radius);
   r.contacts_per_particle_start = count_contacts(w).per_particle;
   r.kinetic_energy = w.particles().kinetic_energy();
-  for (int k = 0; k < s.warmup; ++k) w.step();
+  w.advance(static_cast<std::uint64_t>(s.warmup));
 
   const TimedSteps timed = time_steps(w, s.steps);
   r.seconds = timed.seconds;
@@ -298,7 +298,7 @@ TimedSteps time_steps(World& w, int steps) {
   const std::uint64_t builds = w.neighbour_builds();
   const std::clock_t cpu = std::clock();
   const auto start = Clock::now();
-  for (int k = 0; k < steps; ++k) w.step();
+  w.advance(static_cast<std::uint64_t>(steps));  // as a cycling run advances (sprat ratchet)
   t.seconds = seconds_since(start);
   t.cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   const PhaseTimes& after = w.phase_times();

@@ -18,6 +18,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr std::uint64_t kCheckEvery = 200;      // steps between kinetic-energy checks
 constexpr std::uint64_t kProgressEvery = 20000;  // steps between progress reports
+constexpr std::uint64_t kBatch = 1000;           // most steps between two looks at a signal
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -253,10 +254,17 @@ class CyclicRun {
     auto cycle_start = Clock::now();
     while (k_ < total) {
       const int c = static_cast<int>(k_ / per_cycle_) + 1;
+      // The steps up to the next sample, progress report or cycle end in one
+      // advance (the threads stay in one region), at most kBatch of them so
+      // that a signal is answered promptly.
+      const std::uint64_t batch =
+          std::min({total - k_, every_ - k_ % every_, kProgressEvery - k_ % kProgressEvery,
+                    per_cycle_ - k_ % per_cycle_, kBatch});
       // Forces are evaluated at the end of the step: load at t + Δt.
-      W.set_stress(scene_.loading.p0, cyclic_sigma2(scene_.loading, static_cast<double>(k_ + 1) * dt_));
-      world_.step();
-      ++k_;
+      world_.advance(batch, [&](std::uint64_t j) {
+        W.set_stress(scene_.loading.p0, cyclic_sigma2(scene_.loading, static_cast<double>(k_ + j + 1) * dt_));
+      });
+      k_ += batch;
       if (k_ % every_ == 0) observer_.sample(sample());
       if (progress_ && k_ % kProgressEvery == 0)
         progress_({"cycle", static_cast<double>(k_) / static_cast<double>(total), c, cycles_,

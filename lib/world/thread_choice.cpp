@@ -35,7 +35,15 @@ bool ThreadChoice::pick() {
   return next;
 }
 
-void ThreadChoice::record(double seconds_taken) {
+std::uint64_t ThreadChoice::steps_for(std::uint64_t most) const {
+  const bool measuring = samples_[0] < kWarmSamples || samples_[1] < kWarmSamples || probing_ || run_ <= kColdCalls;
+  if (measuring || since_probe_ >= wait_) return 1;
+  return std::max<std::uint64_t>(1, std::min(most, wait_ - since_probe_));
+}
+
+void ThreadChoice::record(double seconds_taken, std::uint64_t steps) {
+  since_probe_ += steps - 1;  // pick() counted the call's first step
+  seconds_taken /= static_cast<double>(steps);
   if (run_ <= kColdCalls) return;
   if (probing_) {  // the probe's mean replaces the probed mode's when it ends
     probe_sum_ += seconds_taken, ++probe_calls_;

@@ -21,6 +21,10 @@
 // probe's mean is its own calls' (the probed mode's older mean is stale).
 // (With a quarter weight per call, Table 1 ran on one thread 45 % of the time
 // though two took 250 µs a step against 450 µs: single slow calls flipped it.)
+//
+// Calls are steps: a settled call may cover several (steps_for); its mean
+// time per step enters the running mean with the weight of one call, and
+// the waits between probes count its steps.
 #include <array>
 #include <cstdint>
 
@@ -36,8 +40,13 @@ class ThreadChoice {
 
   // The mode of the next call (true: threads).
   bool pick();
-  // The wall time of the call just picked.
-  void record(double seconds_taken);
+  // How many steps (up to `most`) the call just picked may cover: one while
+  // the choice is still measuring (warming up, just switched, probing),
+  // else up to the next probe. A call of several steps keeps the threads in
+  // one parallel region (World::advance) and counts as that many calls.
+  std::uint64_t steps_for(std::uint64_t most) const;
+  // The wall time of the call just picked, which covered `steps` steps.
+  void record(double seconds_taken, std::uint64_t steps = 1);
   // Mean time per mode so far (index: threaded), for reports and tests.
   const std::array<double, 2>& mean_seconds() const { return seconds_; }
 

@@ -156,7 +156,7 @@ void World::initialise() {
 
 namespace {
 // Threads from this many candidate pairs on (see pair_forces).
-constexpr std::ptrdiff_t kParallelPairs = 1024;
+constexpr std::ptrdiff_t kParallelPairs = 512;
 // Particles per block: the threads share out blocks of particles, with the
 // pairs whose first particle is in the block (the table holds them in one
 // run) and their walls. A block's energy flows and forces on the walls are
@@ -213,109 +213,158 @@ void add_flows(EnergyFlows& to, const EnergyFlows& from) {
 constexpr auto kWallSlots = static_cast<std::size_t>(kWallCount);  // per particle
 }  // namespace
 
-void World::step() {
+void World::step() { advance(1); }
+
+void World::advance(std::uint64_t steps, const WallLoading& loading) {
   if (!initialised_) initialise();
-  bool worst_found = false;  // fixed_step finds each block's worst particle in its own region
-  if (CvodeIntegrator* solver = integrator_.adaptive()) {
-    advance_adaptive(*solver);
-  } else if (events_.enabled) {
-    step_with_events();  // world/event_restart.cpp
-  } else {
-    fixed_step();
-    worst_found = true;
+  for (std::uint64_t k = 0; k < steps;) {
+    if (!integrator_.adaptive() && !events_.enabled) {
+      k += fixed_steps(std::min(kChunk, steps - k), loading, k);
+      judge_stability();  // a chunk ends after its last step, or after the step found unstable
+      continue;
+    }
+    if (loading) loading(k);
+    if (CvodeIntegrator* solver = integrator_.adaptive())
+      advance_adaptive(*solver);
+    else
+      step_with_events();  // world/event_restart.cpp
+    ++steps_;
+    time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
+    find_worst();
+    judge_stability();
+    ++k;
   }
-  ++steps_;
-  time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
-  if (!worst_found) find_worst();
-  judge_stability();
 }
 
-// One step of a fixed-step scheme, its phases in order: predict (the walls,
-// then each thread its particles, their world-frame vertices and bodies) →
-// neighbours (a rebuild when some particle moved past half the skin; one
-// thread) → forces (pairs, walls, sums) → correct and the stability scan.
-// Threaded, the whole step is one parallel region: opening and closing one
-// costs ≈ 2–3 µs here, and with one per phase (four a step) law B at 400
-// grains was no faster on two threads than on one. Each thread keeps its run
-// of blocks (own_blocks) through every phase, so only two points need all of
-// them: the neighbour decision (every moved flag) and the end of the pair
-// loop (the sums read the other threads' pairs). The walls and the blocks'
-// sums follow on one thread, in block order, as in compute_forces.
-void World::fixed_step() {
+// Whether the next step must look at the neighbour list and the table
+// before its forces (besides a particle that moved too far): a list built
+// for other particles, walls advanced past half the skin, force arrays not
+// sized for the table (rebuilt between steps, e.g. by new neighbour
+// settings).
+bool World::table_stale() const {
+  return !verlet_.built_for(particles_) || walls_advanced() || pair_result_.size() != contacts_.pairs().size();
+}
+
+// Up to `most` steps of a fixed-step scheme (on_threads says how many), each
+// in phases: predict (the walls, then each thread its particles, their
+// world-frame vertices and bodies) → neighbours (a rebuild when some particle
+// moved past half the skin; one thread) → forces (pairs and walls, then the
+// sums) → correct and the stability scan.
+//
+// Threaded, all `count` steps are one parallel region: opening and closing
+// one per step cost ≈ 10 µs of a 90 µs law-A step on two threads (libgomp
+// wakes the worker late and joins with a futex call; measured by timing
+// each thread's phases, 400 grains). Each thread keeps its run of blocks
+// (own_blocks, fixed for the region) through every phase, so two barriers a
+// step remain: after predict (the pairs read every thread's predicted
+// particles; the neighbour decision reads every moved flag) and after the
+// pair and wall loops (the sums read the other threads' pairs; the walls'
+// motion needs every block's force on them). Between the second barrier and
+// the next step's first, the main thread advances the walls — their forces
+// and ledger (finish_forces), correct, the next step's loading and predict —
+// while the others sum and correct their particles: nothing in those phases
+// reads the walls, and the main thread then does the same for its own.
+// Flags written in that interval (the next step's staleness, the moved flags
+// by step parity, the stability verdict) are read after the next barrier by
+// every thread alike, so all take the same branches. A step whose particles
+// or walls fail the stability scan ends the chunk at the next barrier, after
+// the next predict: the world's state after an InstabilityError is not a
+// step's end (judge_stability reports the failed step from `worst_`).
+std::uint64_t World::fixed_steps(std::uint64_t most, const WallLoading& loading, std::uint64_t first_step) {
   const double dt = integrator_.dt();
   const std::size_t n = particles_.size();
   {
     PhaseTimer timer(times_.predict);
+    if (loading) loading(first_step);
     predict_walls();
   }
   bodies_.resize(n);
   worst_.resize(blocks_of(n));
-  std::atomic<bool> moved{false};
+  bool stale = table_stale();  // for the coming step (see above)
+  std::array<std::atomic<bool>, 2> moved{};  // by step parity: set before the first barrier, cleared after the second
+  std::atomic<bool> unstable{false};
   bool features_due = false;  // written in a `single`, read after its barrier
-  const auto phases = [&] {
-    const bool timed = omp_get_thread_num() == 0;
+  const auto steps = [&](std::uint64_t count) {
+    const bool main = omp_get_thread_num() == 0;  // times the phases, advances the walls
     const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
-    {
-      PhaseTimer timer(times_.predict, timed);
-      bool mine = false;
-      for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
-        mine = predict_block(b) || mine;
-        gather_block(b);
+    for (std::uint64_t s = 0; s < count; ++s) {
+      std::atomic<bool>& moved_now = moved[s & 1];
+      {
+        PhaseTimer timer(times_.predict, main);
+        bool mine = false;
+        for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
+          mine = predict_block(b) || mine;
+          gather_block(b);
+        }
+        if (mine) moved_now.store(true, std::memory_order_relaxed);
       }
-      if (mine) moved.store(true, std::memory_order_relaxed);
-    }
-    {
-      PhaseTimer timer(times_.neighbours, timed);
-      // Mostly nothing to rebuild: then no thread waits at a `single`'s
-      // closing barrier (one Table-1 cycle on two threads 5–8 % faster without
-      // it). All threads must take the same branch: what the rebuild changes
-      // (the list, the walls' reference, the table) is read before the
-      // barrier, where nobody writes it; the moved flags after it. (A table
-      // rebuilt between steps, e.g. by new neighbour settings, still needs
-      // its force arrays sized.)
-      const bool stale = !verlet_.built_for(particles_) || walls_advanced() ||
-                         pair_result_.size() != contacts_.pairs().size();
-#pragma omp barrier
-      const bool was_moved = moved.load(std::memory_order_relaxed);
-      if (stale || was_moved) {
+      {
+        PhaseTimer timer(times_.neighbours, main);
+        sync_threads();
+        if (unstable.load(std::memory_order_relaxed)) break;  // the last step's verdict
+        // Mostly nothing to rebuild: then no thread waits at a `single`'s
+        // closing barrier (one Table-1 cycle on two threads 5–8 % faster
+        // without it).
+        const bool was_moved = moved_now.load(std::memory_order_relaxed);
+        if (stale || was_moved) {
 #pragma omp single
-        {
-          features_due = refresh_table(was_moved) && feature_lists_;  // timed with the barrier, above
-          size_force_arrays();
-          if (features_due) features_.begin(contacts_.pairs().size(), omp_get_num_threads());
-        }
-        // Law B's feature lists: each thread those of its own pairs (most of
-        // a rebuild; measured: the other thread's longest wait).
-        if (features_due) {
-          const std::size_t first = std::min(n, static_cast<std::size_t>(first_block) * kBlock);
-          const std::size_t end = std::min(n, static_cast<std::size_t>(end_block) * kBlock);
-          build_features(omp_get_thread_num(), contacts_.first_as_i(first), contacts_.first_as_i(end));
-#pragma omp barrier
+          {
+            features_due = refresh_table(was_moved) && feature_lists_;  // timed with the barrier, above
+            size_force_arrays();
+            if (features_due) features_.begin(contacts_.pairs().size(), omp_get_num_threads());
+          }
+          // Law B's feature lists: each thread those of its own pairs (most
+          // of a rebuild; measured: the other thread's longest wait).
+          if (features_due) {
+            const std::size_t first = std::min(n, static_cast<std::size_t>(first_block) * kBlock);
+            const std::size_t end = std::min(n, static_cast<std::size_t>(end_block) * kBlock);
+            build_features(omp_get_thread_num(), contacts_.first_as_i(first), contacts_.first_as_i(end));
+            sync_threads();
 #pragma omp single
-          features_.join();
-        }
-      } else {
+            features_.join();
+          }
+        } else {
 #pragma omp single nowait
-        verlet_.count_check();  // all that refresh_neighbours(false) would do
+          verlet_.count_check();  // all that refresh_neighbours(false) would do
+        }
       }
-    }
-    {
-      PhaseTimer timer(times_.forces, timed);
-      force_loops(dt);
-    }
-    PhaseTimer timer(times_.correct, timed);
-    for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
-      correct_block(b);
-      find_worst_in(b);
+      {
+        PhaseTimer timer(times_.forces, main);
+        contact_loops(dt);
+        sync_threads();
+      }
+      if (main) {
+        {
+          PhaseTimer timer(times_.forces);
+          finish_forces(dt);
+        }
+        PhaseTimer timer(times_.correct);
+        correct_walls();
+        ++steps_;
+        time_ = static_cast<double>(steps_) * dt;  // no drift from summing Δt
+        if (!walls_finite()) unstable.store(true, std::memory_order_relaxed);
+        if (s + 1 < count) {
+          if (loading) loading(first_step + s + 1);
+          predict_walls();
+          stale = table_stale();
+          moved[s & 1].store(false, std::memory_order_relaxed);
+        }
+      }
+      {
+        PhaseTimer timer(times_.forces, main);
+        sum_forces();
+      }
+      PhaseTimer timer(times_.correct, main);
+      bool failed = false;
+      for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
+        correct_block(b);
+        find_worst_in(b);
+        failed = failed || worst_[static_cast<std::size_t>(b)].particle != n;
+      }
+      if (failed) unstable.store(true, std::memory_order_relaxed);
     }
   };
-  on_threads(phases);
-  {
-    PhaseTimer timer(times_.forces);
-    finish_forces(dt);
-  }
-  PhaseTimer timer(times_.correct);
-  correct_walls();
+  return on_threads(steps, most);
 }
 
 // An unstable step blows up geometrically: long before anything is NaN, some
@@ -338,7 +387,7 @@ void World::find_worst_in(std::ptrdiff_t b) {
       w = {i, 0, false};
       break;
     }
-    if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true};
+    if (moved2 > w.ratio2 * r * r) w = {i, moved2 / (r * r), true, P.velocity[i].norm()};
   }
   worst_[static_cast<std::size_t>(b)] = w;
 }
@@ -351,6 +400,13 @@ void World::find_worst() {
   });
 }
 
+bool World::walls_finite() const {
+  if (!walls_) return true;
+  for (int w = 0; w < kWallCount; ++w)
+    if (!std::isfinite(walls_->position[w]) || !std::isfinite(walls_->velocity[w])) return false;
+  return true;
+}
+
 void World::judge_stability() const {
   const Particles& P = particles_;
   const std::size_t n = P.size();
@@ -358,7 +414,7 @@ void World::judge_stability() const {
   // The blocks in order: the first non-finite particle, else the first of
   // the fastest (as one loop over the particles finds).
   std::size_t worst = n;
-  double worst_ratio2 = 0.01;
+  double worst_ratio2 = 0.01, worst_speed = 0;
   bool finite = true;
   for (std::size_t b = 0; b < worst_.size() && finite; ++b) {
     const Worst& w = worst_[b];
@@ -366,19 +422,18 @@ void World::judge_stability() const {
     if (!w.finite) {
       worst = w.particle, finite = false;
     } else if (w.ratio2 > worst_ratio2) {
-      worst = w.particle, worst_ratio2 = w.ratio2;
+      worst = w.particle, worst_ratio2 = w.ratio2, worst_speed = w.speed;
     }
   }
   const double worst_ratio = std::sqrt(worst_ratio2);
-  if (walls_)
-    for (int w = 0; w < kWallCount; ++w) finite = finite && std::isfinite(walls_->position[w]) && std::isfinite(walls_->velocity[w]);
+  finite = finite && walls_finite();
   if (finite && worst == P.size()) return;
   const double stable = 0.1 * std::sqrt(P.min_mass() / k_n_);
   const std::string what =
       worst == P.size() ? std::string("a wall's position or velocity is not finite")
       : !finite         ? fmt::format("particle {}'s state is not finite", worst)
                         : fmt::format("particle {} moved {:.3g} of its bounding radius in one step (|v| = {:.3g} m/s)",
-                                      worst, worst_ratio, P.velocity[worst].norm());
+                                      worst, worst_ratio, worst_speed);
   throw InstabilityError(fmt::format(
       "numerically unstable at step {} (t = {:.6g} s): {}. The time step {:.3g} s is too large for k_n = {:.3g} N/m "
       "and these masses; estimated stable time step 0.1·√(m_min/k_n) = {:.3g} s (`sprat bench stability` measures "
@@ -579,7 +634,6 @@ void World::pair_forces(const Law& law, double dt) {
     if (timing)
       pair_balance_.record(b, std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start).count());
   }
-#pragma omp barrier
 }
 
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall
@@ -678,7 +732,7 @@ void World::sum_forces() {
 // the initial evaluation). Pairs, walls and the per-particle sums run on
 // threads when two measure faster than one (ThreadChoice); the blocks' energy
 // flows and wall forces are summed afterwards on one thread, in block order.
-// (A fixed step does the same inside its one region: fixed_step.)
+// (Fixed steps do the same inside their one region: fixed_steps.)
 void World::compute_forces(double dt) {
   PhaseTimer timer(times_.forces);
   const std::size_t n = particles_.size();
@@ -686,34 +740,47 @@ void World::compute_forces(double dt) {
   bodies_.resize(n);
   // One parallel region: the loops share out their blocks inside it, with a
   // barrier wherever a thread reads another's results.
-  on_threads([&] {
-    const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
-    for (std::ptrdiff_t b = first_block; b < end_block; ++b) gather_block(b);
-#pragma omp barrier
-    force_loops(dt);
-  });
+  on_threads(
+      [&](std::uint64_t) {
+        const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+        for (std::ptrdiff_t b = first_block; b < end_block; ++b) gather_block(b);
+        sync_threads();
+        contact_loops(dt);
+        sync_threads();
+        sum_forces();
+      },
+      1);
   finish_forces(dt);
 }
 
-// Runs `loops` on the threads of one parallel region when this call is
-// threaded (ThreadChoice, from kParallelPairs candidate pairs on), else on
-// this thread with no region at all (see any_block); times it for the choice
-// while both modes are possible (no clock read otherwise).
+// Runs loops(count), count ≤ `most` steps, on the threads of one parallel
+// region when this call is threaded (ThreadChoice, from kParallelPairs
+// candidate pairs on), else on this thread with no region at all (see
+// any_block), and returns count: all `most` unless the choice is still
+// measuring (ThreadChoice::steps_for). Times the call for the choice while
+// both modes are possible (no clock read otherwise). The blocks' split among
+// the threads is fixed for the call.
 template <class Loops>
-void World::on_threads(const Loops& loops) {
+std::uint64_t World::on_threads(const Loops& loops, std::uint64_t most) {
   const bool may_thread =
       static_cast<std::ptrdiff_t>(contacts_.pairs().size()) >= kParallelPairs && omp_get_max_threads() > 1;
   threaded_ = may_thread && thread_choice_.pick();
+  const std::uint64_t count = may_thread ? thread_choice_.steps_for(most) : most;
   if (threaded_) pair_balance_.split(blocks_of(particles_.size()), omp_get_max_threads());
   const auto start = may_thread ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   if (threaded_) {
 #pragma omp parallel
-    loops();
+    loops(count);
   } else {
-    loops();
+    loops(count);
   }
   if (may_thread)
-    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    thread_choice_.record(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), count);
+  return count;
+}
+
+void World::sync_threads() {
+  if (threaded_ && omp_in_parallel()) barrier_.wait(omp_get_num_threads());
 }
 
 // The per-slot and per-block arrays of the force loops, sized for this table.
@@ -728,12 +795,11 @@ void World::size_force_arrays() {
   }
 }
 
-// Every thread of a region (or the one thread): pairs, then its particles'
-// walls and sums (no barrier between these two: see wall_forces).
-void World::force_loops(double dt) {
+// Every thread of a region (or the one thread): its pairs, then its
+// particles' walls; the sums (sum_forces) follow after a barrier.
+void World::contact_loops(double dt) {
   std::visit([&](const auto& law) { pair_forces(law, dt); }, law_);
   if (walls_) std::visit([&](const auto& law) { wall_forces(law, dt); }, wall_law_);
-  sum_forces();
 }
 
 // On one thread after the loops: the blocks' flows and wall forces in block

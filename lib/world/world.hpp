@@ -6,6 +6,7 @@
 // Each phase is timed. Measurements happen outside the step, at sample times.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 
@@ -19,6 +20,7 @@
 #include "system/particles.hpp"
 #include "system/walls.hpp"
 #include "world/block_balance.hpp"
+#include "world/spin_barrier.hpp"
 #include "world/thread_choice.hpp"
 
 namespace sprat {
@@ -67,6 +69,16 @@ class World {
   // from those accelerations. step() calls it first if nobody did.
   void initialise();
   void step();
+  // Before step k of an advance (k = 0, 1, …): that step's load on the
+  // walls. It may set the walls' applied stresses and nothing else: it runs
+  // on the calling thread while the other threads go on with the particles.
+  using WallLoading = std::function<void(std::uint64_t k)>;
+  // `steps` steps, the same bits as as many calls of step() with `loading`
+  // called before each; a fixed-step scheme keeps the threads in one
+  // parallel region for up to kChunk steps (see fixed_steps). After an
+  // InstabilityError the world is not at a step's end.
+  void advance(std::uint64_t steps, const WallLoading& loading = {});
+  static constexpr std::uint64_t kChunk = 16;
 
   // Event restarts ([integrator] event_restart; world/event_restart.cpp):
   // Gear steps that contain a contact event are replaced by an accurate
@@ -124,10 +136,13 @@ class World {
   }
 
  private:
-  // One step of a fixed-step scheme, in one parallel region when threaded.
-  void fixed_step();
+  // Up to `most` steps of a fixed-step scheme (returns how many), in one
+  // parallel region when threaded; `loading` is called for steps
+  // first_step, … of the advance.
+  std::uint64_t fixed_steps(std::uint64_t most, const WallLoading& loading, std::uint64_t first_step);
+  bool table_stale() const;
   template <class Loops>
-  void on_threads(const Loops& loops);
+  std::uint64_t on_threads(const Loops& loops, std::uint64_t most);
   // Returns whether some particle moved past the neighbour list's limit.
   bool predict();
   void predict_walls();
@@ -149,12 +164,14 @@ class World {
   void find_worst();
   void find_worst_in(std::ptrdiff_t b);
   void judge_stability() const;
+  bool walls_finite() const;
   // Per block of particles: the first with a non-finite state, else the one
-  // that moved most (beyond the alarm); none: particle = N.
+  // that moved most (beyond the alarm), with its speed then; none: particle = N.
   struct Worst {
     std::size_t particle = 0;
     double ratio2 = 0;
     bool finite = true;
+    double speed = 0;
   };
   std::vector<Worst> worst_;
   // Adaptive schemes (world/adaptive_step.cpp): one event interval.
@@ -171,7 +188,7 @@ class World {
   bool springs_in_state() const;
   void compute_forces(double history_dt);
   void size_force_arrays();
-  void force_loops(double history_dt);
+  void contact_loops(double history_dt);
   void finish_forces(double history_dt);
   // Event restarts (world/event_restart.cpp).
   struct StructureKey {  // one contact point: pair (j = ~w for wall w), feature, branch
@@ -247,6 +264,10 @@ class World {
   ThreadChoice thread_choice_;
   BlockBalance pair_balance_;
   bool threaded_ = false;  // this step's choice (the next predict follows it)
+  // Inside a threaded region: waits for every thread of it (see
+  // spin_barrier.hpp); otherwise nothing to wait for.
+  void sync_threads();
+  SpinBarrier barrier_;
   ContactTable contacts_;
   Vec2 gravity_ = Vec2::Zero();
   std::array<double, 4> held_wall_position_{};
