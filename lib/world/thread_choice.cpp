@@ -38,7 +38,7 @@ bool ThreadChoice::pick() {
 std::uint64_t ThreadChoice::steps_for(std::uint64_t most) const {
   const bool measuring = samples_[0] < kWarmSamples || samples_[1] < kWarmSamples || probing_ || run_ <= kColdCalls;
   if (measuring || since_probe_ >= wait_) return 1;
-  return std::max<std::uint64_t>(1, std::min(most, wait_ - since_probe_));
+  return std::min(most, wait_ - since_probe_);  // ≥ 1
 }
 
 void ThreadChoice::record(double seconds_taken, std::uint64_t steps) {

@@ -228,12 +228,16 @@ void World::advance(std::uint64_t steps, const WallLoading& loading) {
       advance_adaptive(*solver);
     else
       step_with_events();  // world/event_restart.cpp
-    ++steps_;
-    time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
+    count_step();
     find_worst();
     judge_stability();
     ++k;
   }
+}
+
+void World::count_step() {
+  ++steps_;
+  time_ = static_cast<double>(steps_) * integrator_.dt();  // no drift from summing Δt
 }
 
 // Whether the next step must look at the neighbour list and the table
@@ -340,8 +344,7 @@ std::uint64_t World::fixed_steps(std::uint64_t most, const WallLoading& loading,
         }
         PhaseTimer timer(times_.correct);
         correct_walls();
-        ++steps_;
-        time_ = static_cast<double>(steps_) * dt;  // no drift from summing Δt
+        count_step();
         if (!walls_finite()) unstable.store(true, std::memory_order_relaxed);
         if (s + 1 < count) {
           if (loading) loading(first_step + s + 1);

@@ -141,6 +141,7 @@ class World {
   // first_step, … of the advance.
   std::uint64_t fixed_steps(std::uint64_t most, const WallLoading& loading, std::uint64_t first_step);
   bool table_stale() const;
+  void count_step();  // one more step done: steps_ and time_
   template <class Loops>
   std::uint64_t on_threads(const Loops& loops, std::uint64_t most);
   // Returns whether some particle moved past the neighbour list's limit.
