@@ -724,6 +724,42 @@ TEST(Clipping, NearParallelEdges) {
   err.print("near-parallel");
 }
 
+// The thin face-to-face overlaps of a Table-1 packing (grains of 1 cm, 5 to
+// 20 sizes from the origin, overlaps 10⁻⁶ to 10⁻²·⁵ of the size deep, faces
+// turned by up to 10⁻⁴), against exact arithmetic: around the band where
+// finalize's error estimate crosses detail::kRefineThinAbove (12 % of a
+// Table-1 packing's touching pairs lie between 1e-13 and 4e-13, no longer
+// refined since session 20) and below it (without the refinement, the
+// deepest fail). Worst centroid error seen: 5.2e-14 of the size with the
+// threshold at 1e-13, 1.5e-13 at 4e-13; in the band alone (depths 10⁻⁴ to
+// 10⁻²·⁵) 4.4e-14 at 1e-13, 6.2e-14 at 2e-13, 7.6e-14 at 4e-13, 1.7e-13 at
+// 1e-12.
+TEST(Clipping, ThinOverlapsAroundTheRefinementThreshold) {
+  Generator g(11);
+  Errors err;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double r = 0.005;
+    const Vec2 origin = Vec2(g.uniform(0.05, 0.2), g.uniform(0.05, 0.2));
+    const Poly P = g.convex(r, origin);
+    const std::size_t i = static_cast<std::size_t>(g.integer(0, static_cast<int>(P.size()) - 1));
+    const Vec2 a = P[i], b = P[(i + 1) % P.size()];
+    const Vec2 t = (b - a).normalized(), normal(t.y(), -t.x());
+    Poly Q;
+    for (auto it = P.rbegin(); it != P.rend(); ++it) {  // a reflection reverses the order
+      const Vec2 d = *it - a;
+      Q.push_back(a + d.dot(t) * t - d.dot(normal) * normal);
+    }
+    const double angle = (g.integer(0, 1) ? 1 : -1) * g.log_uniform(-8, -4);
+    const double depth = g.log_uniform(-6, -2.5) * r;
+    Q = translated(rotated(Q, angle, a + g.uniform(0.2, 0.8) * (b - a)), -depth * normal);
+    if (!strictly_convex(Q)) continue;
+    check_against_exact(P, Q, sprat::intersect_convex(P, Q), err, {.generic = false});
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(err.overlapping, 2500);
+  err.print("thin, Table-1 sizes");
+}
+
 TEST(Clipping, FourAndSixCrossings) {
   Errors err;
   // A plus sign: 4 crossings, and the two arcs of ∂P cancel in the contact line.
@@ -796,7 +832,7 @@ TEST(Clipping, RandomPairsMatchExactBooleanOperations) {
 // its error bound sends a pair to the chase) moves a simulation by rounding
 // only. The bounds: the area's rounding, a few ulps of the size squared; the
 // centroid's, up to the estimate above which finalize refines a thin overlap
-// in double-double (1e-13 of the size) for each of the two.
+// in double-double (detail::kRefineThinAbove of the size) for each of the two.
 TEST(Clipping, FastPathTracesTheChasesCycle) {
   Generator g(31);
   int compared = 0, rotated = 0;
@@ -825,7 +861,7 @@ TEST(Clipping, FastPathTracesTheChasesCycle) {
     const double area_error = std::abs(fast.area - chased.area) / (size * size);
     const double centroid_error = (fast.centroid - chased.centroid).norm() / size;
     EXPECT_LE(area_error, 1e-14) << "trial " << trial;
-    EXPECT_LE(centroid_error, 2e-13) << "trial " << trial;
+    EXPECT_LE(centroid_error, 2 * sprat::detail::kRefineThinAbove) << "trial " << trial;
     EXPECT_LE((sprat::contact_line(fast) - sprat::contact_line(chased)).norm(), 1e-14 * size) << "trial " << trial;
     worst_area = std::max(worst_area, area_error), worst_centroid = std::max(worst_centroid, centroid_error);
     compared += fast.area > 0;

@@ -323,8 +323,10 @@ struct EdgeRefinement {
 
 // Estimated error of the centroid from rounding the corners to doubles,
 // relative to the polygons' size, above which it is recomputed: a thin
-// overlap (width w, length L) magnifies the rounding u|x| by L/w.
-constexpr double kRefineAbove = 1e-13;
+// overlap (width w, length L) magnifies the rounding u|x| by L/w. The value
+// (detail::kRefineThinAbove, in the header) weighs the refinement's cost
+// against the 1e-12 the results are tested to.
+constexpr double kRefineAbove = detail::kRefineThinAbove;
 
 // Area and centroid from double-double corners, about the first one.
 template <class Refine>

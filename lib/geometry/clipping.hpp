@@ -106,6 +106,17 @@ Vec2 contact_line(const Overlap& o);
 Overlap intersect_half_plane(std::span<const Vec2> P, const Vec2& n, double offset);
 
 namespace detail {
+// A thin overlap's area and centroid are recomputed from double-double
+// corners when the estimated error of its centroid (u |x| L / w: the corners'
+// rounding, magnified by the aspect ratio L/w) exceeds this fraction of the
+// smaller polygon's size. The estimate overshoots: Table-1-like face-to-face
+// overlaps came within 1.5e-13 of the size of exact arithmetic with this
+// value, 5.2e-14 with 1e-13 (test Clipping.ThinOverlapsAroundTheRefinementThreshold;
+// 1e-12 is the tested bound). 1e-13 until session 20 refined 14 % of a
+// Table-1 packing's touching pairs, 4e-13 refines 2 %: one Table-1 cycle on
+// two threads 7 % faster (README, Performance).
+inline constexpr double kRefineThinAbove = 4e-13;
+
 // The two ways intersect_convex computes, exposed for tests and benchmarks.
 // The O'Rourke et al. chase: returns false only if it gave up (never seen for
 // valid input); intersect_convex then uses the clip below.
