@@ -20,6 +20,7 @@
 #include <numbers>
 #include <optional>
 #include <random>
+#include <ranges>
 #include <string>
 #include <vector>
 
@@ -694,27 +695,40 @@ TEST(Clipping, SharedCornerWithOverlap) {
     check_against_exact(a, b, sprat::intersect_convex(a, b), err, {.generic = false});
 }
 
+// A face-to-face contact as in a dense packing: Q is P mirrored across one
+// of its edges (drawn at random), turned by a tiny angle about a point of that
+// edge and pushed in by a tiny depth, so the two faces are nearly
+// antiparallel and cross. The angle's and the depth's (in units of r)
+// powers of ten are drawn uniformly from the ranges given; `normal`: the
+// edge's outward normal.
+struct FaceToFace {
+  Poly Q;
+  Vec2 normal;
+};
+FaceToFace face_to_face(Generator& g, const Poly& P, double r, std::pair<double, double> log_angle,
+                        std::pair<double, double> log_depth) {
+  const std::size_t i = static_cast<std::size_t>(g.integer(0, static_cast<int>(P.size()) - 1));
+  const Vec2& a = P[i];
+  const Vec2& b = P[(i + 1) % P.size()];
+  const Vec2 t = (b - a).normalized(), normal(t.y(), -t.x());
+  Poly Q;
+  for (const Vec2& p : std::ranges::reverse_view(P)) {  // a reflection reverses the order
+    const Vec2 d = p - a;
+    Q.push_back(a + d.dot(t) * t - d.dot(normal) * normal);
+  }
+  const double angle = (g.integer(0, 1) ? 1 : -1) * g.log_uniform(log_angle.first, log_angle.second);
+  const double depth = g.log_uniform(log_depth.first, log_depth.second) * r;
+  return {translated(rotated(Q, angle, a + g.uniform(0.2, 0.8) * (b - a)), -depth * normal), normal};
+}
+
 TEST(Clipping, NearParallelEdges) {
-  // Face-to-face contacts as in a dense packing: Q is P mirrored across one of
-  // its edges, turned by a tiny angle about a point of that edge and pushed
-  // in by a tiny depth, so the two faces are nearly antiparallel and cross.
   Generator g(7);
   Errors err;
   for (int trial = 0; trial < 1000; ++trial) {
     const double r = g.log_uniform(-3, -1.5);
     const Vec2 origin = Vec2(g.uniform(-0.3, 0.3), g.uniform(-0.3, 0.3));
     const Poly P = g.convex(r, origin);
-    const std::size_t i = static_cast<std::size_t>(g.integer(0, static_cast<int>(P.size()) - 1));
-    const Vec2 a = P[i], b = P[(i + 1) % P.size()];
-    const Vec2 t = (b - a).normalized(), normal(t.y(), -t.x());
-    Poly Q;
-    for (auto it = P.rbegin(); it != P.rend(); ++it) {  // a reflection reverses the order
-      const Vec2 d = *it - a;
-      Q.push_back(a + d.dot(t) * t - d.dot(normal) * normal);
-    }
-    const double angle = (g.integer(0, 1) ? 1 : -1) * g.log_uniform(-12, -2);
-    const double depth = g.log_uniform(-9, -3) * r;
-    Q = translated(rotated(Q, angle, a + g.uniform(0.2, 0.8) * (b - a)), -depth * normal);
+    const auto [Q, normal] = face_to_face(g, P, r, {-12, -2}, {-9, -3});
     if (!strictly_convex(Q)) continue;
     check_against_exact(P, Q, sprat::intersect_convex(P, Q), err, {.generic = false});
     // Plain double sliding along a face: Q is P shifted along the face normal.
@@ -725,7 +739,7 @@ TEST(Clipping, NearParallelEdges) {
 }
 
 // The thin face-to-face overlaps of a Table-1 packing (grains of 1 cm, 5 to
-// 20 sizes from the origin, overlaps 10⁻⁶ to 10⁻²·⁵ of the size deep, faces
+// 20 sizes from the origin, overlaps 10⁻⁶ to 10⁻²·⁵ of the radius deep, faces
 // turned by up to 10⁻⁴), against exact arithmetic: around the band where
 // finalize's error estimate crosses detail::kRefineThinAbove (12 % of a
 // Table-1 packing's touching pairs lie between 1e-13 and 4e-13, no longer
@@ -741,17 +755,7 @@ TEST(Clipping, ThinOverlapsAroundTheRefinementThreshold) {
     const double r = 0.005;
     const Vec2 origin = Vec2(g.uniform(0.05, 0.2), g.uniform(0.05, 0.2));
     const Poly P = g.convex(r, origin);
-    const std::size_t i = static_cast<std::size_t>(g.integer(0, static_cast<int>(P.size()) - 1));
-    const Vec2 a = P[i], b = P[(i + 1) % P.size()];
-    const Vec2 t = (b - a).normalized(), normal(t.y(), -t.x());
-    Poly Q;
-    for (auto it = P.rbegin(); it != P.rend(); ++it) {  // a reflection reverses the order
-      const Vec2 d = *it - a;
-      Q.push_back(a + d.dot(t) * t - d.dot(normal) * normal);
-    }
-    const double angle = (g.integer(0, 1) ? 1 : -1) * g.log_uniform(-8, -4);
-    const double depth = g.log_uniform(-6, -2.5) * r;
-    Q = translated(rotated(Q, angle, a + g.uniform(0.2, 0.8) * (b - a)), -depth * normal);
+    const Poly Q = face_to_face(g, P, r, {-8, -4}, {-6, -2.5}).Q;
     if (!strictly_convex(Q)) continue;
     check_against_exact(P, Q, sprat::intersect_convex(P, Q), err, {.generic = false});
     if (::testing::Test::HasFailure()) break;
