@@ -41,6 +41,7 @@ target_compile_definitions(test_experiment PRIVATE SPRAT_BINARY="$<TARGET_FILE:s
                            SPRAT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 sprat_test(test_cvode)
 sprat_test(test_threads)
+sprat_test(test_spin_barrier)
 sprat_test(test_zero_strength)
 sprat_test(test_feature_lists)
 sprat_test(test_allocation)

@@ -14,12 +14,20 @@
 // counts itself in; the last to arrive resets the count and publishes the
 // next generation (release: everything written before any thread's arrival
 // is visible to every thread after the barrier, as with an OpenMP barrier);
-// the others spin on the generation with a pause, and after kSpins rounds
-// (≈ 20–50 µs: a descheduled partner on a loaded machine) sleep in
-// std::atomic::wait, which the last arriver's notify_all wakes (that call
-// makes no system call when nobody sleeps).
+// the others spin on the generation with a pause, after kSpins rounds
+// (≈ 20–50 µs: a descheduled partner on a loaded machine) yield the core
+// kYields times, then nap kNap at a time, looking at the generation after
+// each: nobody is woken, so no wake-up can be lost. (Until session 20 the
+// waiters slept in std::atomic::wait and the last arriver called
+// notify_all: a Table-1 run on two threads stopped for 409 s with both
+// threads asleep at different barriers, until a debugger's attach woke
+// them; libstdc++ 12's notify_all skips the futex wake when it sees no
+// waiter counted, and that count and the generation are two variables, so
+// a waiter going to sleep can most likely be missed.)
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <thread>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -30,6 +38,8 @@ namespace sprat {
 class SpinBarrier {
  public:
   static constexpr int kSpins = 2000;
+  static constexpr int kYields = 2000;
+  static constexpr std::chrono::microseconds kNap{50};
 
   SpinBarrier() = default;
   // A world that owns one can move; no thread waits at a barrier then, so
@@ -43,14 +53,18 @@ class SpinBarrier {
     if (arrived_.fetch_add(1, std::memory_order_acq_rel) == threads - 1) {
       arrived_.store(0, std::memory_order_relaxed);
       generation_.store(generation + 1, std::memory_order_release);
-      generation_.notify_all();
       return;
     }
+    const auto passed = [&] { return generation_.load(std::memory_order_acquire) != generation; };
     for (int k = 0; k < kSpins; ++k) {
-      if (generation_.load(std::memory_order_acquire) != generation) return;
+      if (passed()) return;
       relax();
     }
-    while (generation_.load(std::memory_order_acquire) == generation) generation_.wait(generation, std::memory_order_acquire);
+    for (int k = 0; k < kYields; ++k) {
+      if (passed()) return;
+      std::this_thread::yield();
+    }
+    while (!passed()) std::this_thread::sleep_for(kNap);
   }
 
  private:
