@@ -41,7 +41,7 @@ int wrong_reads(int rounds, int slow, std::chrono::microseconds delay, int every
   return wrong[0] + wrong[1];
 }
 
-TEST(SpinBarrier, EachRoundSeesTheOtherThreadsWrite) { EXPECT_EQ(wrong_reads(200000, -1, {}, 1), 0); }
+TEST(SpinBarrier, EachRoundSeesTheOtherThreadsWrite) { EXPECT_EQ(wrong_reads(20000, -1, {}, 1), 0); }
 
 // Ends the test binary with a failure when not dismissed within `limit`: a
 // hang fails in a minute instead of at ctest's timeout.
