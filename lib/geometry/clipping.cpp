@@ -321,13 +321,6 @@ struct EdgeRefinement {
   }
 };
 
-// Estimated error of the centroid from rounding the corners to doubles,
-// relative to the polygons' size, above which it is recomputed: a thin
-// overlap (width w, length L) magnifies the rounding u|x| by L/w. The value
-// (detail::kRefineThinAbove, in the header) weighs the refinement's cost
-// against the 1e-12 the results are tested to.
-constexpr double kRefineAbove = detail::kRefineThinAbove;
-
 // Area and centroid from double-double corners, about the first one.
 template <class Refine>
 void refined_area_and_centroid(const Trace& trace, int k, const Refine& refine, Overlap& out) {
@@ -380,9 +373,10 @@ bool finalize(const Trace& trace, Overlap& out, const Refine& refine, double siz
   }
   reach2 = std::max(reach2, (trace.point[k - 1] - origin).squaredNorm());
   const double magnitude = origin.cwiseAbs().maxCoeff() + std::sqrt(reach2);
-  // u |x| L / w with w = 2A / L, against kRefineAbove × size; an area lost to
+  // u |x| L / w with w = 2A / L (a thin overlap magnifies its corners'
+  // rounding by L/w), against detail::kRefineThinAbove × size; an area lost to
   // rounding (corners within an ulp) is refined too.
-  const bool thin = kUnitRoundoff * magnitude * reach2 > kRefineAbove * size * twice_area || !(twice_area > 0);
+  const bool thin = kUnitRoundoff * magnitude * reach2 > detail::kRefineThinAbove * size * twice_area || !(twice_area > 0);
   if (thin) {
     refined_area_and_centroid(trace, k, refine, out);
     if (!(out.area > 0)) return true;  // below even double-double: no overlap
