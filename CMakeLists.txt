@@ -37,6 +37,9 @@ endif()
 # (lib/geometry/clipping.cpp) bound the rounding of each operation as written,
 # and a contraction the compiler chooses would break them (GCC contracts by
 # default wherever FMA exists: x86-64-v3, aarch64). std::fma stays fused.
+# GCC 12's SLP vectoriser still fuses the two lanes of a rotation into
+# vfmaddsub (Particles' rotations, the anchored spring's frames): harmless
+# there, and the test clipping_has_no_packed_fma keeps it out of clipping.cpp.
 add_compile_options(-ffp-contract=off)
 
 # Instruction set. AVX2 + FMA (x86-64-v3, CPUs since 2013–2015): std::fma in

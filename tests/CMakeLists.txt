@@ -72,6 +72,20 @@ if(NOT SPRAT_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/validation/check_quick --sprat $<TARGET_FILE:sprat> --jobs 2)
   set_tests_properties(validation_quick PROPERTIES LABELS validation TIMEOUT 900 PROCESSORS 2)
 endif()
+# The exact predicates' filters and the double-double refinement in
+# lib/geometry/clipping.cpp bound the rounding of each operation as written,
+# so no product there may be fused into an add. -ffp-contract=off stops GCC
+# from fusing scalar code, but GCC 12's SLP vectoriser still turns the two
+# lanes of a rotation (a·x − b·y, b·x + a·y) into one vfmaddsub (found
+# 2026-12-23 in Particles' rotations). So the object is disassembled: only
+# std::fma's scalar instructions (vf…sd) may appear in it, no packed one
+# (vf…pd/ps). If a vectorised std::fma is ever meant, say so here.
+find_program(SPRAT_OBJDUMP objdump)
+if(SPRAT_OBJDUMP AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME clipping_has_no_packed_fma
+           COMMAND sh -c "! '${SPRAT_OBJDUMP}' -d \"$0\" | grep -E 'vfn?m(add|sub)[a-z]*[0-9]+p[sd]'"
+                   "$<FILTER:$<TARGET_OBJECTS:sprat_core>,INCLUDE,clipping>")
+endif()
 sprat_test(test_checkpoint)
 # Checkpoints end to end with the real binary: runs killed (SIGKILL) at random
 # moments and resumed give byte-identical results, for both laws × gear5,
