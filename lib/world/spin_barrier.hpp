@@ -22,8 +22,8 @@
 // notify_all: a Table-1 run on two threads stopped for 409 s with both
 // threads asleep at different barriers, until a debugger's attach woke
 // them; libstdc++ 12's notify_all skips the futex wake when it sees no
-// waiter counted, and that count and the generation are two variables, so
-// a waiter going to sleep can most likely be missed.)
+// waiter counted, and that count and the generation are two variables: most
+// likely a waiter just going to sleep was missed.)
 #include <atomic>
 #include <chrono>
 #include <cstdint>
