@@ -608,15 +608,13 @@ void World::pair_forces(const Law& law, double dt) {
     for (std::size_t p = contacts_.first_as_i(first); p < contacts_.first_as_i(end); ++p) {
       PairContact& c = pairs[p];
       PairResult& r = pair_result_[p];
-      // Bounding circles apart: no narrow phase needed (and only the flag of
-      // the slot is read).
+      // Bounding circles apart: no narrow phase needed.
       const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
+      r = PairResult{};
       if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
-        r.active = false;
         if (c.state.touching || c.state.springs) c.state.release();
         continue;
       }
-      r = PairResult{};
       EnergyFlows flows;
       const Vec2 xi = P.position[c.i], xj = P.position[c.j];
       auto apply = [&](const Vec2& point, const Vec2& f) {
@@ -627,11 +625,12 @@ void World::pair_forces(const Law& law, double dt) {
       auto evaluate = [&](auto... near) {
         return law.interact(bodies_[c.i], bodies_[c.j], c.state, dt, flows, apply, near...);
       };
+      bool active = false;
       if constexpr (Law::kFeatureLists)
-        r.active = feature_lists_ ? evaluate(features_.of(p)) : evaluate();
+        active = feature_lists_ ? evaluate(features_.of(p)) : evaluate();
       else
-        r.active = evaluate();
-      if (r.active) add_flows(block_flows, flows);
+        active = evaluate();
+      if (active) add_flows(block_flows, flows);
     }
     pair_flows_[static_cast<std::size_t>(b)] = block_flows;
     if (timing)
@@ -674,12 +673,12 @@ void World::wall_forces(const Law& law, double dt) {
         r = PairResult{};
         EnergyFlows flows;
         const Vec2 xi = P.position[k];
-        r.active = law.interact(bodies_[k], wall[w], s, dt, flows, [&](const Vec2& point, const Vec2& f) {
+        const bool active = law.interact(bodies_[k], wall[w], s, dt, flows, [&](const Vec2& point, const Vec2& f) {
           r.force_j += f;
           r.torque_i -= cross(Vec2(point - xi), f);
         });
-        wall_active_[slot] = r.active ? 1 : 0;
-        if (!r.active) continue;
+        wall_active_[slot] = active ? 1 : 0;
+        if (!active) continue;
         sums.force[w] += Walls::along_axis(w, r.force_j);
         add_flows(sums.flows, flows);
       }
@@ -703,17 +702,18 @@ void World::sum_forces() {
     for (std::size_t k = first; k < end; ++k) {
       Vec2 f = P.mass(k) * gravity_;
       double t = 0;
+      // Every slot, touching or not: a pair that does not touch adds +0,
+      // which changes no sum but the sign of an exact zero, and a test per
+      // slot is a branch the predictor cannot learn in a large packing (law
+      // B, 25,600 grains: the sums took 21 ns a particle-step with it,
+      // against 7.6 at 1,600, whose pattern fits the predictor).
       for (const std::uint32_t q : contacts_.entries_as_j(k)) {
-        const PairResult& r = pair_result_[q];
-        if (!r.active) continue;
-        f += r.force_j;
-        t += r.torque_j;
+        f += pair_result_[q].force_j;
+        t += pair_result_[q].torque_j;
       }
       for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
-        const PairResult& r = pair_result_[q];
-        if (!r.active) continue;
-        f -= r.force_j;
-        t += r.torque_i;
+        f -= pair_result_[q].force_j;
+        t += pair_result_[q].torque_i;
       }
       if (walls)
         for (std::size_t w = 0; w < kWallSlots; ++w) {

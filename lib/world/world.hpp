@@ -227,11 +227,11 @@ class World {
   std::vector<ParticlePair> candidates_;
   FeatureLists features_;  // per pair of contacts_, when feature_lists_
   bool feature_lists_ = false;
-  // One pair's contribution to the forces of a step (see pair_forces).
+  // One pair's contribution to the forces of a step (see pair_forces): zero
+  // when it does not touch, so the sums add every slot without a test.
   struct PairResult {
     Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
     double torque_i = 0, torque_j = 0;
-    bool active = false;  // touched (otherwise the rest is stale and not read)
   };
   std::vector<PairResult> pair_result_;
   std::vector<PairResult> wall_result_;  // per (particle, wall): the wall is j
