@@ -54,10 +54,11 @@ std::uint64_t fnv1a(const std::string& text) {
 }
 
 std::string preparation_key(const ThroughputSettings& s) {
-  return fmt::format("throughput-packing v2 N={} seed={} R0={} ratio={} amax={} spacing={} rho={} k_n={} c_n={} c_t={} "
-                     "dtf={} phi1={} p={} t={},{},{} drag={} wall_gamma={}",
+  return fmt::format("throughput-packing v3 N={} seed={} R0={} ratio={} amax={} spacing={} rho={} k_n={} c_n={} c_t={} "
+                     "dtf={} phi1={} p={} t={},{},{} drag={} berendsen={},{}",
                      s.particles, s.seed, s.core_radius, s.radius_ratio, s.aspect_max, s.spacing, s.density, s.k_n,
-                     s.c_n, s.c_t, s.dt_fraction, s.phi1, s.pressure, s.t1, s.t2, s.t3, s.drag, s.wall_gamma) +
+                     s.c_n, s.c_t, s.dt_fraction, s.phi1, s.pressure, s.t1, s.t2, s.t3, s.drag,
+                     s.barostat_period, s.barostat_modulus) +
          (s.law == "spheropolygon" ? std::string() : " law=" + s.law);  // law B's keys as before
 }
 
@@ -186,7 +187,6 @@ Scene throughput_scene(const ThroughputSettings& s) {
   sc.integrator.dt = s.dt_fraction * std::numbers::pi * std::sqrt(m_eff / s.k_n);
   sc.gravity.enabled = false;
   sc.walls.enabled = true;
-  sc.walls.gamma_b = s.wall_gamma;
   sc.walls.mu = 0;
   sc.walls.position = std::array<double, 4>{0.0, static_cast<double>(nx) * S, 0.0, static_cast<double>(ny) * S};
   sc.loading.p0 = s.pressure;
@@ -224,15 +224,22 @@ Scene throughput_packing(const ThroughputSettings& s, double& prepare_seconds, s
     apply_drag(P, s.drag, dt);
     w.step();
   }
-  // 2. Stress-controlled walls at the target pressure.
-  W.hold_all(false);
-  W.set_stress(s.pressure, s.pressure);
+  // 2. The box and every centre dilated each step towards the target
+  //    pressure, the walls still held: the peer's `fix press/berendsen iso
+  //    … dilate all`, μ = (1 − Δt/τ (p_target − p)/B)^(1/3). The whole
+  //    packing is compressed at once, whatever the box's size; walls pushed
+  //    by the pressure (before) compress from the sides inwards, which took
+  //    longer than t2 in large boxes (25,600 grains: z 2.2 against the
+  //    peer's 4.03, p ≈ 0).
   for (std::uint64_t k = 0, n2 = steps_for(s.t2, dt); k < n2; ++k) {
+    double s1 = 0, s2 = 0;
+    wall_stresses(w, s1, s2);
+    const double p = 0.5 * (s1 + s2);
+    scale_affine(w, std::cbrt(1.0 - dt / s.barostat_period * (s.pressure - p) / s.barostat_modulus));
     apply_drag(P, s.drag, dt);
     w.step();
   }
-  // 3. Walls held, relaxation.
-  W.hold_all(true);
+  // 3. Relaxation.
   for (std::uint64_t k = 0, n3 = steps_for(s.t3, dt); k < n3; ++k) {
     apply_drag(P, s.drag, dt);
     w.step();

@@ -29,8 +29,9 @@
 // spin in place of `fix viscous`):
 //   1. the walls are held and the box and every centre are scaled affinely
 //      towards the box centre until Φ = phi1 (over t1);
-//   2. the right and top walls are stress controlled at `pressure` (over t2);
-//   3. the walls are held again and the packing relaxes (over t3).
+//   2. the box and every centre are dilated each step towards `pressure`
+//      (the peer's Berendsen barostat, over t2);
+//   3. the packing relaxes (over t3).
 // The prepared packing is cached (a scene file under cache_dir, keyed by
 // every setting of the preparation) so that repeated runs time the same state.
 //
@@ -69,8 +70,8 @@ struct ThroughputSettings {
   double phi1 = 0.78;
   double pressure = 20.0;  // N/m in 2D (the peer's Ptarget)
   double t1 = 8.0, t2 = 12.0, t3 = 4.0;
+  double barostat_period = 1.0, barostat_modulus = 400.0;  // step 2 (the peer's press/berendsen)
   double drag = 0.5;       // force/velocity (the peer's fix viscous 0.5); spin: drag/m × I
-  double wall_gamma = 50.0;  // walls' γ_b during step 2, 1/s
   double interior_margin = 4.0;  // phi_interior leaves out a band of interior_margin · R0 along the walls
   std::string cache_dir;   // "" = no cache
 };
