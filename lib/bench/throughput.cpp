@@ -73,6 +73,13 @@ void apply_drag(Particles& P, double drag, double dt) {
   }
 }
 
+// (σ1 + σ2) / 2 from the walls' forces at the last evaluation.
+double wall_pressure(const World& w) {
+  double s1 = 0, s2 = 0;
+  wall_stresses(w, s1, s2);
+  return 0.5 * (s1 + s2);
+}
+
 // Scales the box (walls held) and every centre by f about the box centre.
 void scale_affine(World& w, double f) {
   Particles& P = w.particles();
@@ -232,9 +239,7 @@ Scene throughput_packing(const ThroughputSettings& s, double& prepare_seconds, s
   //    longer than t2 in large boxes (25,600 grains: z 2.2 against the
   //    peer's 4.03, p ≈ 0).
   for (std::uint64_t k = 0, n2 = steps_for(s.t2, dt); k < n2; ++k) {
-    double s1 = 0, s2 = 0;
-    wall_stresses(w, s1, s2);
-    const double p = 0.5 * (s1 + s2);
+    const double p = wall_pressure(w);
     scale_affine(w, std::cbrt(1.0 - dt / s.barostat_period * (s.pressure - p) / s.barostat_modulus));
     apply_drag(P, s.drag, dt);
     w.step();
@@ -274,9 +279,7 @@ ThroughputResult run_throughput(const ThroughputSettings& s) {
   r.gamma_n = run.contact.gamma_n;
   r.gamma_t = run.contact.gamma_t;
   r.phi = w.particles().total_area() / w.walls().box_area();
-  double s1 = 0, s2 = 0;
-  wall_stresses(w, s1, s2);
-  r.pressure = 0.5 * (s1 + s2);
+  r.pressure = wall_pressure(w);
   r.phi_interior = interior_fraction(w, s.interior_margin * s.core_radius);
   r.contacts_per_particle_start = count_contacts(w).per_particle;
   r.kinetic_energy = w.particles().kinetic_energy();
