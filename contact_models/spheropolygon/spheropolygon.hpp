@@ -286,18 +286,34 @@ class SpheropolygonNormal {
 
   // near_features() for the vertices of `a` against the edges of `b`, by
   // the segment distance, culled by b's core reach (from its vertices).
+  // Shaped as scan(): the vertices within the cull circle, then for each the
+  // edges whose line is within reach, as bit masks with no branch, and the
+  // segment distance only for those (it is at least the line's |s|). The
+  // branchy distance for every vertex and edge was two thirds of a law-B
+  // rebuild. |s| can exceed the distance by a few ulps (|τ| = 1 up to
+  // round-off), far less than the hair in `reach`, so no pair that can come
+  // within r_i + r_j + margin is left out.
   template <class Add>
   static void near_vertices_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Add& add) {
     const std::size_t nb = b.vertices.size(), edges = edge_count(nb);
     if (edges == 0) return;
     std::array<EdgeFrame, kMaxPolygonVertices> local;
     const std::span<const EdgeFrame> frame = frames_of(b, local);
-    const double cull = core_reach_of(b) + reach;
+    const double cull = core_reach_of(b) + reach, cull2 = cull * cull;
     const double reach2 = reach * reach;
-    for (std::size_t k = 0; k < a.vertices.size(); ++k) {
+    std::uint32_t inside = 0;
+    for (std::size_t k = 0; k < a.vertices.size(); ++k)
+      inside |= static_cast<std::uint32_t>((a.vertices[k] - b.position).squaredNorm() < cull2) << k;
+    while (inside) {
+      const auto k = static_cast<std::size_t>(std::countr_zero(inside));
+      inside &= inside - 1;
       const Vec2 v = a.vertices[k];
-      if (!((v - b.position).squaredNorm() < cull * cull)) continue;
-      for (std::size_t e = 0; e < edges; ++e) {
+      std::uint32_t near = 0;
+      for (std::size_t e = 0; e < edges; ++e)
+        near |= static_cast<std::uint32_t>(std::abs(line_offset(frame[e], v - b.vertices[e])) < reach) << e;
+      while (near) {
+        const auto e = static_cast<std::size_t>(std::countr_zero(near));
+        near &= near - 1;
         // The segment distance from the frame: the foot of the
         // perpendicular inside the edge, else the nearer end.
         const Vec2 w = v - b.vertices[e];
