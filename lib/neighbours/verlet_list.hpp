@@ -31,9 +31,13 @@ struct VerletSettings {
   // the last one, between min_skin_factor and skin_factor. It starts at
   // min_skin_factor: a fast scene then pays a few early rebuilds while the
   // skin grows, a slow one (a packing under load) has its thin lists at once.
+  // Defaults measured (session 23, `sprat bench throughput`, law B): a
+  // thinner, shorter-lived skin pays at large N — the pair loop's cost per
+  // step falls with the lists more than the extra rebuilds cost (25,600:
+  // +14 % against 0.02 and 100 steps; 1,600: no change).
   bool adapt = false;
-  double min_skin_factor = 0.02;
-  double target_steps = 100;
+  double min_skin_factor = 0.015;
+  double target_steps = 50;
 };
 
 class VerletList {
