@@ -11,11 +11,14 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::siz
   if (scratch_.capacity() < candidates.size()) scratch_.reserve(candidates.size() + candidates.size() / 4);
   // Both lists are sorted by (i, j): one merge pass carries the history over.
   std::size_t old = 0;
+  // Each entry is built in place, copied whole or zeroed once (a pair's
+  // entry is 448 B: building it aside and copying it in was most of this).
   for (const ParticlePair& c : candidates) {
-    PairContact e{c.i, c.j, {}};
     while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
-    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) e.state = pairs_[old].state;
-    scratch_.push_back(e);
+    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j)
+      scratch_.push_back(pairs_[old]);
+    else
+      scratch_.emplace_back(c.i, c.j);
   }
   pairs_.swap(scratch_);
   index_particles(particles);

@@ -497,6 +497,11 @@ void World::rebuild_table() {
 
 void World::build_all_features() {
   if (!feature_lists_) return;
+  // build_features reads the gathered bodies (the step's own rebuild finds
+  // them gathered after its predict).
+  const std::size_t n = particles_.size();
+  bodies_.resize(n);
+  for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks_of(n)); ++b) gather_block(b);
   features_.begin(contacts_.pairs().size(), 1);
   build_features(0, 0, contacts_.pairs().size());
   features_.join();
@@ -507,7 +512,7 @@ void World::build_features(int part, std::size_t first, std::size_t end) {
       [&](const auto& law) {
         if constexpr (std::decay_t<decltype(law)>::kFeatureLists)
           features_.build_part(part, law.normal(), std::span<const PairContact>(contacts_.pairs()), first, end,
-                               [&](std::uint32_t i) { return body(i); }, verlet_.skin());
+                               [&](std::uint32_t i) -> const Body& { return bodies_[i]; }, verlet_.skin());
       },
       law_);
 }
