@@ -15,10 +15,12 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::siz
   // entry is 448 B: building it aside and copying it in was most of this).
   for (const ParticlePair& c : candidates) {
     while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
-    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j)
+    if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) {
       scratch_.push_back(pairs_[old]);
-    else
-      scratch_.emplace_back(c.i, c.j);
+    } else {
+      PairContact& e = scratch_.emplace_back();
+      e.i = c.i, e.j = c.j;
+    }
   }
   pairs_.swap(scratch_);
   index_particles(particles);
