@@ -25,12 +25,15 @@ ContactSettings with_friction(ContactSettings c, double mu) {
 
 namespace {
 // Feature lists need the vertices within half the skin, and their cost per
-// step grows with it: the skin follows the motion. Without them a pair
-// beyond reach costs one bounding-circle test, and the fixed skin rebuilds
-// less often (law A: no measurable gain from a smaller one).
+// step grows with it. Without them a pair beyond reach costs one
+// bounding-circle test, but its table entry is still read and its slot
+// summed: the skin follows the motion for every law (law A, Table 1 on two
+// threads: 7.0–7.1 s a cycle against 7.25–7.43 with the fixed skin,
+// session 23; before the thinner floor, no gain was measured).
 VerletSettings neighbour_settings(bool feature_lists) {
   VerletSettings s;
-  s.bound_rotation = s.adapt = feature_lists;
+  s.bound_rotation = feature_lists;
+  s.adapt = true;
   return s;
 }
 }  // namespace
