@@ -244,30 +244,41 @@ class SpheropolygonNormal {
   template <class Emit>
   void scan(const Body& a, const Body& b, std::span<const EdgeFrame> frame, double core, bool vertex_of_j,
             double reach, Emit& emit) const {
-    const std::size_t na = a.vertices.size();
     const std::size_t edges = frame.size();
     const double cull = core + reach, cull2 = cull * cull;
-    const Vec2* corner = b.vertices.data();
     const EdgeFrame* f = frame.data();
-    // Vertices within the cull circle, no branch: bit k for vertex k.
-    std::uint32_t inside = 0;
-    for (std::size_t k = 0; k < na; ++k)
-      inside |= static_cast<std::uint32_t>((a.vertices[k] - b.position).squaredNorm() < cull2) << k;
-    while (inside) {
-      const auto k = static_cast<std::size_t>(std::countr_zero(inside));
-      inside &= inside - 1;
-      const Vec2 v = a.vertices[k];
-      // Line test over every edge, no branch: bit e set when |s_e| < reach.
-      std::uint32_t near = 0;
-      for (std::size_t e = 0; e < edges; ++e) {
-        near |= static_cast<std::uint32_t>(std::abs(line_offset(f[e], v - corner[e])) < reach) << e;
-      }
-      while (near) {
-        const auto e = static_cast<std::size_t>(std::countr_zero(near));
-        near &= near - 1;
+    for (std::uint32_t inside = inside_mask(a.vertices, b.position, cull2); inside != 0;) {
+      const std::size_t k = take_lowest(inside);
+      for (std::uint32_t near = line_mask(a.vertices[k], b.vertices.data(), f, edges, reach); near != 0;) {
+        const std::size_t e = take_lowest(near);
         try_vertex_edge(a, b, k, e, edges, f[e], vertex_of_j, reach, emit);
       }
     }
+  }
+
+  // The scan's two filters, as bit masks with no branch (a settled packing's
+  // outcomes are as good as random to the branch predictor). inside_mask:
+  // bit k set when vertex k is within the cull circle (radius² cull2) about
+  // `centre`. line_mask: bit e set when V is within `reach` of edge e's line
+  // (|s_e| < reach; the segment distance is at least |s_e|).
+  static std::uint32_t inside_mask(std::span<const Vec2> vertices, const Vec2& centre, double cull2) {
+    std::uint32_t inside = 0;
+    for (std::size_t k = 0; k < vertices.size(); ++k)
+      inside |= static_cast<std::uint32_t>((vertices[k] - centre).squaredNorm() < cull2) << k;
+    return inside;
+  }
+  static std::uint32_t line_mask(const Vec2& v, const Vec2* corner, const EdgeFrame* f, std::size_t edges,
+                                 double reach) {
+    std::uint32_t near = 0;
+    for (std::size_t e = 0; e < edges; ++e)
+      near |= static_cast<std::uint32_t>(std::abs(line_offset(f[e], v - corner[e])) < reach) << e;
+    return near;
+  }
+  // The index of the lowest set bit of a non-zero mask, cleared.
+  static std::size_t take_lowest(std::uint32_t& mask) {
+    const auto k = static_cast<std::size_t>(std::countr_zero(mask));
+    mask &= mask - 1;
+    return k;
   }
 
   // Vertex k of a against edge e of b (frame f, of b's `edges`), the line
@@ -286,11 +297,9 @@ class SpheropolygonNormal {
 
   // near_features() for the vertices of `a` against the edges of `b`, by
   // the segment distance, culled by b's core reach (from its vertices).
-  // Shaped as scan(): the vertices within the cull circle, then for each the
-  // edges whose line is within reach, as bit masks with no branch, and the
-  // segment distance only for those (it is at least the line's |s|). The
-  // branchy distance for every vertex and edge was two thirds of a law-B
-  // rebuild. |s| can exceed the distance by a few ulps (|τ| = 1 up to
+  // Through scan()'s two masks, then the segment distance only for the edges
+  // they leave (the branchy distance for every vertex and edge was two
+  // thirds of a law-B rebuild). |s| can exceed the distance by a few ulps (|τ| = 1 up to
   // round-off), far less than the hair in `reach`, so no pair that can come
   // within r_i + r_j + margin is left out.
   template <class Add>
@@ -301,19 +310,11 @@ class SpheropolygonNormal {
     const std::span<const EdgeFrame> frame = frames_of(b, local);
     const double cull = core_reach_of(b) + reach, cull2 = cull * cull;
     const double reach2 = reach * reach;
-    std::uint32_t inside = 0;
-    for (std::size_t k = 0; k < a.vertices.size(); ++k)
-      inside |= static_cast<std::uint32_t>((a.vertices[k] - b.position).squaredNorm() < cull2) << k;
-    while (inside) {
-      const auto k = static_cast<std::size_t>(std::countr_zero(inside));
-      inside &= inside - 1;
+    for (std::uint32_t inside = inside_mask(a.vertices, b.position, cull2); inside != 0;) {
+      const std::size_t k = take_lowest(inside);
       const Vec2 v = a.vertices[k];
-      std::uint32_t near = 0;
-      for (std::size_t e = 0; e < edges; ++e)
-        near |= static_cast<std::uint32_t>(std::abs(line_offset(frame[e], v - b.vertices[e])) < reach) << e;
-      while (near) {
-        const auto e = static_cast<std::size_t>(std::countr_zero(near));
-        near &= near - 1;
+      for (std::uint32_t near = line_mask(v, b.vertices.data(), frame.data(), edges, reach); near != 0;) {
+        const std::size_t e = take_lowest(near);
         // The segment distance from the frame: the foot of the
         // perpendicular inside the edge, else the nearer end.
         const Vec2 w = v - b.vertices[e];

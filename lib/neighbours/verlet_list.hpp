@@ -25,8 +25,8 @@ struct VerletSettings {
   // Rebuild when |Δx| + core reach × |Δθ| (a bound on the motion of every
   // core point) exceeds half the skin, not only |Δx|.
   bool bound_rotation = false;
-  // Adapt the skin to the motion (feature lists, whose cost per step grows
-  // with the skin): after a rebuild that motion made due, the next skin is
+  // Adapt the skin to the motion (World: every law; a thin skin means short
+  // candidate and feature lists): after a rebuild that motion made due, the next skin is
   // the one that would have lasted target_steps steps, geometric mean with
   // the last one, between min_skin_factor and skin_factor. It starts at
   // min_skin_factor: a fast scene then pays a few early rebuilds while the
