@@ -187,6 +187,8 @@ CLI::App* add_bench_throughput(CLI::App& bench, ThroughputOptions& o) {
   c->add_option("--scheme", o.scheme, "integrator of the timed steps (default verlet, as LAMMPS' fix nve/body)")
       ->check(CLI::IsMember({"verlet", "gear4", "gear5"}));
   c->add_option("--seed", o.seed, "seed of the shapes and the grid (default 1)");
+  c->add_option("--pressure", o.pressure, "the preparation's target pressure (default 20, the peer's Ptarget)")
+      ->check(CLI::PositiveNumber);
   c->add_option("--cache", o.cache,
                 "folder of the prepared packings (default $TMPDIR/sprat-throughput or /tmp/sprat-throughput; "
                 "\"none\": prepare every time)");
@@ -211,6 +213,7 @@ int bench_throughput(const ThroughputOptions& o) {
     s.warmup = o.warmup;
     s.scheme = o.scheme;
     s.seed = o.seed;
+    s.pressure = o.pressure;
     s.cache_dir = cache;
     const ThroughputResult r = run_throughput(s);
     std::cerr << (r.prepare_seconds > 0 ? fmt::format("# N={}: packing prepared in {:.1f} s (untimed){}\n", n,
@@ -261,6 +264,9 @@ CLI::App* add_bench_speed(CLI::App& bench, SpeedOptions& o) {
   c->add_option("--scheme", o.scheme, "integrator (default verlet)")->check(CLI::IsMember({"verlet", "gear4", "gear5"}));
   c->add_option("--out", o.out, "folder for speed.csv (default out/bench)");
   c->add_option("--cache", o.cache, "folder of the prepared packings (as for bench throughput; \"none\": prepare every time)");
+  c->add_option("--tile", o.tile,
+                 "N = tile · k² (k ≥ 2) are k × k copies of the tile-particle packing (default 1600; 0: prepare every N)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{100000000}));
   c->add_flag("--quick", o.quick, "a smoke run: N = 400 and 1600, 200 steps (unless --n / --steps are given)");
   c->add_flag("--json", o.json, "print one JSON object per case instead of the table");
   return c;
@@ -274,6 +280,7 @@ int bench_speed(const SpeedOptions& o) {
   s.steps = o.steps;
   s.warmup = o.warmup;
   s.scheme = o.scheme;
+  s.tile = o.tile;
   s.cache_dir = packing_cache(o.cache);
   if (o.quick) {
     if (o.sizes == SpeedOptions{}.sizes) s.sizes = {400, 1600};

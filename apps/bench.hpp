@@ -51,6 +51,7 @@ struct ThroughputOptions {
   int warmup = 200;
   std::string scheme = "verlet";
   std::uint64_t seed = 1;
+  double pressure = 20.0;  // as ThroughputSettings::pressure
   std::string cache;  // empty: $TMPDIR/sprat-throughput (or /tmp/...); "none": no cache
   bool json = false;
 };
@@ -66,6 +67,7 @@ struct SpeedOptions {
   std::string scheme = "verlet";
   std::string out = "out/bench";
   std::string cache;  // as ThroughputOptions::cache
+  std::size_t tile = 1600;  // as SpeedSettings::tile
   bool quick = false;  // N = 400 and 1,600, 200 steps: a smoke run
   bool json = false;
 };
