@@ -12,7 +12,7 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::siz
   // Both lists are sorted by (i, j): one merge pass carries the history over.
   std::size_t old = 0;
   // Each entry is built in place, copied whole or zeroed once (a pair's
-  // entry is 448 B: built aside and copied in, it was written twice).
+  // entry is 464 B: built aside and copied in, it was written twice).
   for (const ParticlePair& c : candidates) {
     while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
     if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) {

@@ -28,7 +28,7 @@ namespace {
 // step grows with it. Without them a pair beyond reach costs one
 // bounding-circle test, but its table entry is still read and its slot
 // summed: the skin follows the motion for every law (law A, Table 1 on two
-// threads: 7.0–7.1 s a cycle against 7.25–7.43 with the fixed skin,
+// threads: 7.04–7.15 s a cycle against 7.26–7.37 with the fixed skin,
 // session 23; before the thinner floor, no gain was measured).
 VerletSettings neighbour_settings(bool feature_lists) {
   VerletSettings s;
@@ -649,7 +649,7 @@ void World::pair_forces(const Law& law, double dt) {
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall
 // is "j" (force_j: on the wall; torque_i: on the particle). The flags are a
 // separate array: most particles touch no wall, and neither their slots nor
-// their contact states (392 B each, 4 per particle: at 25,600 grains, reading
+// their contact states (448 B each, 4 per particle: at 25,600 grains, reading
 // them all was 8 % of a step) are read. A flag also says whether the state may
 // hold anything: 0 only after the state was released or found no point.
 // Unknown states (a new table, a restored checkpoint) start at 1. Each block
