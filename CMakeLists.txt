@@ -25,6 +25,9 @@ find_package(OpenMP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
+# SLEEF (Debian's libsleef-dev) ships a pkg-config file, no CMake package.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SLEEF REQUIRED IMPORTED_TARGET sleef)
 
 # Warnings for sprat's own targets only.
 add_library(sprat_warnings INTERFACE)

@@ -5,6 +5,7 @@ add_library(sprat_core STATIC
   geometry/polygon.cpp
   geometry/clipping.cpp
   geometry/spheropolygon.cpp
+  geometry/sincos.cpp
   packing/voronoi.cpp
   system/particles.cpp
   system/walls.cpp
@@ -22,7 +23,7 @@ add_library(sprat_core STATIC
 target_include_directories(sprat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sprat_core
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial OpenMP::OpenMP_CXX sprat_warnings)
+  PRIVATE PkgConfig::SLEEF CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial OpenMP::OpenMP_CXX sprat_warnings)
 
 add_library(sprat_lib STATIC
   packing/sample.cpp

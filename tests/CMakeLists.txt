@@ -11,6 +11,7 @@ endfunction()
 sprat_test(test_polygon)
 sprat_test(test_clipping)
 sprat_test(test_vertex_cache)
+sprat_test(test_sincos)
 target_link_libraries(test_clipping PRIVATE CGAL::CGAL)
 # The exact reference (CGAL's Boolean operations) trips UBSan's vptr check in
 # CGAL's Arrangement_2 iterators, a known false positive (CGAL issues #7484,

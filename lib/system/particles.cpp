@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/sincos.hpp"
 #include "io/checkpoint.hpp"
 
 namespace sprat {
@@ -52,9 +53,14 @@ std::size_t Particles::add(const Spheropolygon& shape, double density) {
   return add_shape(shape, density, shape.radius());
 }
 
+// The rotations' cosines and sines come four particles at a time
+// (sincos_group: the same bits however [first, end) is cut).
 void Particles::update_world_vertices(std::size_t first, std::size_t end) {
+  double cosines[sincos_width], sines[sincos_width];
   for (std::size_t i = first; i < end; ++i) {
-    const double c = std::cos(angle[i]), s = std::sin(angle[i]);
+    const std::size_t lane = (i - first) % sincos_width;
+    if (lane == 0) sincos_group(angle.data() + i, std::min(sincos_width, end - i), cosines, sines);
+    const double c = cosines[lane], s = sines[lane];
     const Vec2 x = position[i];
     if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)
       for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
