@@ -73,7 +73,7 @@ void expect_scene_error(const std::string& text, int line, std::initializer_list
 }
 
 Body body(const std::vector<Vec2>& world, const Vec2& position, double radius) {
-  return Body{world, position, 0.0, Vec2::Zero(), 0.0, 1.0, 1.0, radius};
+  return Body{world, position, Vec2(1.0, 0.0), Vec2::Zero(), 0.0, 1.0, 1.0, radius};
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ using namespace sprat;
 namespace {
 
 Body body_of(const Particles& p, std::size_t i) {
-  return {p.world_vertices(i), p.position[i], p.angle[i], p.velocity[i], p.angular_velocity[i], p.mass(i),
+  return {p.world_vertices(i), p.position[i], p.orientation(i), p.velocity[i], p.angular_velocity[i], p.mass(i),
           p.equal_area_radius(i), p.sweep_radius(i), p.world_edges(i), p.core_reach(i)};
 }
 

@@ -92,7 +92,7 @@ struct Placed {
     world.clear();
     const double c = std::cos(angle), s = std::sin(angle);
     for (const Vec2& v : local) world.push_back(x + rotate(v, c, s));
-    return Body{world, x, angle, Vec2::Zero(), 0.0, mass, 1.0, radius};
+    return Body{world, x, Vec2(std::cos(angle), std::sin(angle)), Vec2::Zero(), 0.0, mass, 1.0, radius};
   }
 };
 

@@ -835,7 +835,7 @@ std::vector<Vec2> world_of(const Shape& s, const Pose& p) {
 }
 
 Body body_of(const Shape& s, const Pose& p, const std::vector<Vec2>& world) {
-  return Body{world, p.x, p.angle, Vec2::Zero(), 0.0, 1.0, s.equal_area_radius, s.radius};
+  return Body{world, p.x, Vec2(std::cos(p.angle), std::sin(p.angle)), Vec2::Zero(), 0.0, 1.0, s.equal_area_radius, s.radius};
 }
 
 using LawA = ComposedLaw<OverlapAreaNormal, NoTangential, NoDamping>;
@@ -1146,8 +1146,8 @@ TEST(LawANormal, JumpsByDepthOverWidthWhereLevelCornersMeet) {
     const std::vector<Vec2> P = place(rect(a, a), {0, 0}, 0);
     const std::vector<Vec2> Q = place(rect(b, b), {-a / 2 + b / 2 + offset, a / 2 + b / 2 - h}, 0);
     const ConvexPolygon pp = ConvexPolygon::from_world(P), qq = ConvexPolygon::from_world(Q);
-    const Body bi{P, pp.origin(), 0, Vec2::Zero(), 0, 1, pp.equal_area_radius(), 0};
-    const Body bj{Q, qq.origin(), 0, Vec2::Zero(), 0, 1, qq.equal_area_radius(), 0};
+    const Body bi{P, pp.origin(), Vec2(1, 0), Vec2::Zero(), 0, 1, pp.equal_area_radius(), 0};
+    const Body bj{Q, qq.origin(), Vec2(1, 0), Vec2::Zero(), 0, 1, qq.equal_area_radius(), 0};
     ContactPoint g;
     EXPECT_TRUE(law.geometry(bi, bj, g));
     return std::atan2(g.normal.y(), g.normal.x());

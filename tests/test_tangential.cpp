@@ -62,7 +62,7 @@ struct Driven {
   }
   Body body() const {
     const double area = 4 * kH * kH;
-    return {world, pose.x, pose.angle, velocity, omega, 1.0, std::sqrt(area / std::numbers::pi), 0.0};
+    return {world, pose.x, Vec2(std::cos(pose.angle), std::sin(pose.angle)), velocity, omega, 1.0, std::sqrt(area / std::numbers::pi), 0.0};
   }
 };
 

@@ -33,7 +33,7 @@ struct Emitted {
 };
 
 Body body_of(const Particles& P, std::size_t i) {
-  return {P.world_vertices(i), P.position[i], P.angle[i], P.velocity[i], P.angular_velocity[i], P.mass(i),
+  return {P.world_vertices(i), P.position[i], P.orientation(i), P.velocity[i], P.angular_velocity[i], P.mass(i),
           P.equal_area_radius(i), P.sweep_radius(i), P.world_edges(i), P.core_reach(i)};
 }
 

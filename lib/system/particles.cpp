@@ -41,6 +41,7 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   lane_offset_.push_back(lane_offset_.back() + (sweep_radius > 0 ? 0 : lane_count(shape.vertices().size())));
   lane_x_.resize(lane_offset_.back()), lane_y_.resize(lane_offset_.back());
   box_.emplace_back();
+  orientation_.emplace_back(1.0, 0.0);
   world_edges_.resize(body_vertices_.size());
   body_edges_.resize(body_vertices_.size());
   edge_frames(body_vertices(size() - 1), {body_edges_.data() + offset_[size() - 1], shape.vertices().size()});
@@ -61,6 +62,7 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
     const std::size_t lane = (i - first) % sincos_width;
     if (lane == 0) sincos_group(angle.data() + i, std::min(sincos_width, end - i), cosines, sines);
     const double c = cosines[lane], s = sines[lane];
+    orientation_[i] = {c, s};
     const Vec2 x = position[i];
     if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)
       for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {

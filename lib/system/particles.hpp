@@ -66,6 +66,9 @@ class Particles {
     if (sweep_radius_[i] > 0) return {};
     return {lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i], box_[i][0], box_[i][1]};
   }
+  // (cos θ, sin θ) of the angle θ as of the last update_world_vertices()
+  // (the anchored springs' frames turn by the same rotation as the vertices).
+  const Vec2& orientation(std::size_t i) const { return orientation_[i]; }
   // Largest distance of a core vertex from the position (rotation invariant).
   double core_reach(std::size_t i) const { return core_reach_[i]; }
   void update_world_vertices() { update_world_vertices(0, size()); }
@@ -95,7 +98,7 @@ class Particles {
   std::vector<double> mass_, inverse_mass_, inertia_, inverse_inertia_, area_;
   std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_, core_reach_;
   std::vector<std::size_t> offset_{0};
-  std::vector<Vec2> body_vertices_, world_vertices_;
+  std::vector<Vec2> body_vertices_, world_vertices_, orientation_;
   std::vector<EdgeFrame> body_edges_, world_edges_;  // same offsets as the vertices
   std::vector<std::size_t> lane_offset_{0};             // into lane_x_, lane_y_ (lane_count per particle)
   std::vector<double> lane_x_, lane_y_;

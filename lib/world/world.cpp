@@ -569,7 +569,7 @@ bool World::walls_advanced() const {
 }
 
 Body World::body(std::size_t i) const {
-  return {particles_.world_vertices(i), particles_.position[i], particles_.angle[i], particles_.velocity[i],
+  return {particles_.world_vertices(i), particles_.position[i], particles_.orientation(i), particles_.velocity[i],
           particles_.angular_velocity[i], particles_.mass(i), particles_.equal_area_radius(i),
           particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i),
           particles_.world_lanes(i)};

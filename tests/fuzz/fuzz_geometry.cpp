@@ -163,7 +163,7 @@ Vec2 unit_from(Input& in) {
 }
 
 Body body_of(const std::vector<Vec2>& world, const Vec2& position, double area, double radius) {
-  return Body{world, position, 0.0, Vec2::Zero(), 0.0, area, std::sqrt(area / std::numbers::pi), radius};
+  return Body{world, position, Vec2(1.0, 0.0), Vec2::Zero(), 0.0, area, std::sqrt(area / std::numbers::pi), radius};
 }
 
 // World vertices of a shape rotated by (c, s) about its position.
