@@ -2,6 +2,7 @@
 // 2D vector vocabulary of sprat: Eigen's fixed-size vectors plus the few
 // operations that 2D mechanics needs and Eigen does not name.
 #include <Eigen/Core>
+#include <cmath>
 
 namespace sprat {
 
@@ -15,5 +16,15 @@ inline Vec2 cross(double omega, const Vec2& r) { return {-omega * r.y(), omega *
 // a rotated by +90°.
 inline Vec2 perp(const Vec2& a) { return {-a.y(), a.x()}; }
 inline Vec2 rotate(const Vec2& a, double c, double s) { return {c * a.x() - s * a.y(), s * a.x() + c * a.y()}; }
+// rotate() with the rounding GCC's SLP vectoriser gives it on FMA builds
+// (one vfmaddsub: the products c·a_x and s·a_x fused), written out so that
+// no choice of the compiler's changes it; plain rotate() without FMA.
+inline Vec2 rotate_fused(const Vec2& a, double c, double s) {
+#ifdef __FMA__
+  return {std::fma(c, a.x(), -(s * a.y())), std::fma(s, a.x(), c * a.y())};
+#else
+  return rotate(a, c, s);
+#endif
+}
 
 }  // namespace sprat

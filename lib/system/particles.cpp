@@ -64,13 +64,23 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
     const double c = cosines[lane], s = sines[lane];
     orientation_[i] = {c, s};
     const Vec2 x = position[i];
+    // Through local pointers and bounds: a store through a vector's element
+    // could alias the vectors' own members, so GCC reloaded five of them
+    // for every vertex. The rotation is spelt out (rotate_fused): with the
+    // loop then open to the vectoriser, its bits must not depend on which
+    // code GCC picks.
+    const std::size_t first_vertex = offset_[i], end_vertex = offset_[i + 1];
+    const Vec2* body = body_vertices_.data();
+    Vec2* world = world_vertices_.data();
     if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)
-      for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-        world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
-        world_edges_[k] = {rotate(body_edges_[k].tangent, c, s), body_edges_[k].length};
+      const EdgeFrame* body_edge = body_edges_.data();
+      EdgeFrame* world_edge = world_edges_.data();
+      for (std::size_t k = first_vertex; k < end_vertex; ++k) {
+        world[k] = x + rotate_fused(body[k], c, s);
+        world_edge[k] = {rotate_fused(body_edge[k].tangent, c, s), body_edge[k].length};
       }
     } else {  // law A: the coordinate arrays and box of intersect_convex too
-      for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) world_vertices_[k] = x + rotate(body_vertices_[k], c, s);
+      for (std::size_t k = first_vertex; k < end_vertex; ++k) world[k] = x + rotate_fused(body[k], c, s);
       const VertexLanes lanes =
           make_vertex_lanes(world_vertices(i), lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i]);
       box_[i] = {lanes.lo, lanes.hi};
