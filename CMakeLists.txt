@@ -41,8 +41,10 @@ endif()
 # and a contraction the compiler chooses would break them (GCC contracts by
 # default wherever FMA exists: x86-64-v3, aarch64). std::fma stays fused.
 # GCC 12's SLP vectoriser still fuses the two lanes of a rotation into
-# vfmaddsub (Particles' rotations, the anchored spring's frames): harmless
-# there, and the test clipping_has_no_packed_fma keeps it out of clipping.cpp.
+# vfmaddsub (the anchored spring's frames; Particles' world-frame update
+# spells that fusion out with std::fma, rotate_fused in geometry/vec.hpp):
+# harmless there, and the test clipping_has_no_packed_fma keeps it out of
+# clipping.cpp.
 add_compile_options(-ffp-contract=off)
 
 # Instruction set. AVX2 + FMA (x86-64-v3, CPUs since 2013–2015): std::fma in

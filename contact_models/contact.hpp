@@ -16,7 +16,7 @@ namespace sprat {
 struct Body {
   std::span<const Vec2> vertices;
   Vec2 position;
-  Vec2 rotation;  // (cos θ, sin θ) of the body's angle θ
+  Vec2 orientation;  // (cos θ, sin θ) of the body's angle θ
   Vec2 velocity;
   double angular_velocity;
   double mass;

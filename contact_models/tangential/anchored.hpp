@@ -92,7 +92,7 @@ class AnchoredSpring {
   struct Frame {
     Vec2 origin;
     double c, s;
-    explicit Frame(const Body& b) : origin(b.position), c(b.rotation.x()), s(b.rotation.y()) {}
+    explicit Frame(const Body& b) : origin(b.position), c(b.orientation.x()), s(b.orientation.y()) {}
     explicit Frame(const WallBody& w) : origin(w.displacement), c(1.0), s(0.0) {}
     Vec2 to_world(const Vec2& a) const { return origin + rotate(a, c, s); }
     Vec2 to_body(const Vec2& p) const { return rotate(Vec2(p - origin), c, -s); }
