@@ -68,7 +68,8 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
     // could alias the vectors' own members, so GCC reloaded five of them
     // for every vertex. The rotation is spelt out (rotate_fused): with the
     // loop then open to the vectoriser, its bits must not depend on which
-    // code GCC picks.
+    // code GCC picks. (Taken per particle on purpose: hoisted above the
+    // particle loop, law B at 6,400 grains ran 1.3–1.8 % slower, session 26.)
     const std::size_t first_vertex = offset_[i], end_vertex = offset_[i + 1];
     const Vec2* body = body_vertices_.data();
     Vec2* world = world_vertices_.data();
