@@ -163,6 +163,11 @@ class ComposedLaw {
   const Normal& normal() const { return normal_; }
   // Whether the normal part reads feature-level neighbour lists.
   static constexpr bool kFeatureLists = requires { requires Normal::kFeatureLists; };
+  // Whether the normal part certifies separations: separation_bound(i, j), a
+  // lower bound on the distance of two bodies it found not touching.
+  static constexpr bool kSeparations = requires(const Normal& n, const Body& b) {
+    { n.separation_bound(b, b) } -> std::convertible_to<double>;
+  };
   const Tangential& tangential() const { return tangential_; }
 
  private:

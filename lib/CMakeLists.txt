@@ -4,6 +4,7 @@
 add_library(sprat_core STATIC
   geometry/polygon.cpp
   geometry/clipping.cpp
+  geometry/separation.cpp
   geometry/spheropolygon.cpp
   geometry/sincos.cpp
   packing/voronoi.cpp

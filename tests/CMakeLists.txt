@@ -10,14 +10,17 @@ endfunction()
 
 sprat_test(test_polygon)
 sprat_test(test_clipping)
+sprat_test(test_separation)
 sprat_test(test_vertex_cache)
 sprat_test(test_sincos)
 target_link_libraries(test_clipping PRIVATE CGAL::CGAL)
+target_link_libraries(test_separation PRIVATE CGAL::CGAL)
 # The exact reference (CGAL's Boolean operations) trips UBSan's vptr check in
 # CGAL's Arrangement_2 iterators, a known false positive (CGAL issues #7484,
 # #9140): that check is off for this test only.
 if(SPRAT_SANITIZE)
   target_compile_options(test_clipping PRIVATE -fno-sanitize=vptr)
+  target_compile_options(test_separation PRIVATE -fno-sanitize=vptr)
 endif()
 sprat_test(test_voronoi)
 sprat_test(test_gear)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "geometry/clipping.hpp"
+#include "geometry/separation.hpp"
 
 namespace sprat {
 
@@ -30,6 +31,10 @@ bool OverlapAreaNormal::geometry(const Body& i, const Body& j, ContactPoint& g) 
   g.normal = normal_from(o, i.position, j.position);
   g.fn = s_.k_n * o.area / characteristic_length(i.equal_area_radius, j.equal_area_radius);
   return true;
+}
+
+double OverlapAreaNormal::separation_bound(const Body& i, const Body& j) const {
+  return sprat::separation_bound(i.vertices, j.vertices);
 }
 
 bool OverlapAreaNormal::geometry(const Body& i, const WallBody& w, ContactPoint& g) const {

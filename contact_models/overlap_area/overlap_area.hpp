@@ -31,6 +31,9 @@ class OverlapAreaNormal {
   }
   bool geometry(const Body& i, const Body& j, ContactPoint& g) const;
   bool geometry(const Body& i, const WallBody& w, ContactPoint& g) const;
+  // A lower bound on the distance between the two polygons (0 when they may
+  // touch): see geometry/separation.hpp.
+  double separation_bound(const Body& i, const Body& j) const;
   double characteristic_length(double ri, double rj) const { return s_.lc_factor * 2 * ri * rj / (ri + rj); }
   double k_n() const { return s_.k_n; }
 

@@ -6,9 +6,13 @@ namespace sprat {
 
 void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::size_t particles) {
   scratch_.clear();
+  clearance_scratch_.clear();
   // Headroom: the two buffers swap at every rebuild, and a table whose size
   // wobbles must not reallocate each time (no allocation once warm).
-  if (scratch_.capacity() < candidates.size()) scratch_.reserve(candidates.size() + candidates.size() / 4);
+  if (scratch_.capacity() < candidates.size()) {
+    scratch_.reserve(candidates.size() + candidates.size() / 4);
+    clearance_scratch_.reserve(scratch_.capacity());
+  }
   // Both lists are sorted by (i, j): one merge pass carries the history over.
   std::size_t old = 0;
   // Each entry is built in place, copied whole or zeroed once (a pair's
@@ -17,12 +21,15 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::siz
     while (old < pairs_.size() && (pairs_[old].i < c.i || (pairs_[old].i == c.i && pairs_[old].j < c.j))) ++old;
     if (old < pairs_.size() && pairs_[old].i == c.i && pairs_[old].j == c.j) {
       scratch_.push_back(pairs_[old]);
+      clearance_scratch_.push_back(clearance_[old]);  // still true: the travel is never reset
     } else {
       PairContact& e = scratch_.emplace_back();
       e.i = c.i, e.j = c.j;
+      clearance_scratch_.push_back(0);
     }
   }
   pairs_.swap(scratch_);
+  clearance_.swap(clearance_scratch_);
   index_particles(particles);
 }
 
@@ -62,6 +69,7 @@ void ContactTable::restore(CheckpointReader& in, std::size_t particles) {
   }
   for (const ContactState& s : wall_)
     if (!springs_ok(s)) in.fail("its particle–wall contact table has an impossible spring count");
+  clearance_.assign(pairs_.size(), 0);  // the travel it was certified against is gone
   index_particles(particles);
 }
 

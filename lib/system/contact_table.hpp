@@ -72,6 +72,11 @@ class ContactTable {
 
   std::span<PairContact> pairs() { return pairs_; }
   std::span<const PairContact> pairs() const { return pairs_; }
+  // Per entry: the pair cannot touch while travel(i) + travel(j) <
+  // clearance (Particles::travel; written by the force loop of a law that
+  // certifies separations, see World::pair_forces). 0 for a new entry: no
+  // certificate.
+  std::span<double> clearance() { return clearance_; }
   ContactState& wall(std::size_t particle, int w) { return wall_[particle * static_cast<std::size_t>(walls_) + static_cast<std::size_t>(w)]; }
   const ContactState& wall(std::size_t particle, int w) const {
     return wall_[particle * static_cast<std::size_t>(walls_) + static_cast<std::size_t>(w)];
@@ -94,6 +99,7 @@ class ContactTable {
   void index_particles(std::size_t particles);
 
   std::vector<PairContact> pairs_, scratch_;
+  std::vector<double> clearance_, clearance_scratch_;  // by entry, as pairs_ and scratch_
   std::vector<std::uint32_t> as_j_start_, as_j_, as_i_start_, fill_;  // index_particles()
   std::vector<ContactState> wall_;
   int walls_ = 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/separation.hpp"
 #include "geometry/sincos.hpp"
 #include "io/checkpoint.hpp"
 
@@ -36,6 +37,7 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
     reach = std::max(reach, v.norm());
   }
   core_reach_.push_back(reach);
+  travel_.push_back(sweep_radius > 0 ? std::numeric_limits<double>::infinity() : 0.0);
   offset_.push_back(body_vertices_.size());
   world_vertices_.resize(body_vertices_.size());
   lane_offset_.push_back(lane_offset_.back() + (sweep_radius > 0 ? 0 : lane_count(shape.vertices().size())));
@@ -80,8 +82,17 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
         world[k] = x + rotate_fused(body[k], c, s);
         world_edge[k] = {rotate_fused(body_edge[k].tangent, c, s), body_edge[k].length};
       }
-    } else {  // law A: the coordinate arrays and box of intersect_convex too
-      for (std::size_t k = first_vertex; k < end_vertex; ++k) world[k] = x + rotate_fused(body[k], c, s);
+    } else {  // law A: the coordinate arrays and box of intersect_convex, the travel too
+      double moved = 0;  // the largest |Δx| + |Δy| (≥ the distance) of a vertex
+      for (std::size_t k = first_vertex; k < end_vertex; ++k) {
+        const Vec2 w = x + rotate_fused(body[k], c, s);
+        moved = std::max(moved, std::abs(w.x() - world[k].x()) + std::abs(w.y() - world[k].y()));
+        world[k] = w;
+      }
+      // 1 + 2⁻⁴⁰ covers the rounding of the differences and their sum; a
+      // vertex that is not finite (max drops NaN) has moved without bound.
+      const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(c) && std::isfinite(s);
+      travel_[i] = finite ? add_rounded_up(travel_[i], moved * (1 + 0x1p-40)) : std::numeric_limits<double>::infinity();
       const VertexLanes lanes =
           make_vertex_lanes(world_vertices(i), lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i]);
       box_[i] = {lanes.lo, lanes.hi};

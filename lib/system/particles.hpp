@@ -71,6 +71,12 @@ class Particles {
   const Vec2& orientation(std::size_t i) const { return orientation_[i]; }
   // Largest distance of a core vertex from the position (rotation invariant).
   double core_reach(std::size_t i) const { return core_reach_[i]; }
+  // An upper bound on the distance any of particle i's cached world vertices
+  // has moved since it was added, summed over every update (bare polygons;
+  // +∞ for spheropolygons, whose update does not track it): while
+  // travel(i) + travel(j) stays below a pair's certified separation plus
+  // their travel then, the pair cannot touch (geometry/separation.hpp).
+  std::span<const double> travel() const { return travel_; }
   void update_world_vertices() { update_world_vertices(0, size()); }
   void update_world_vertices(std::size_t first, std::size_t end);  // of particles [first, end)
 
@@ -96,7 +102,7 @@ class Particles {
   std::size_t add_shape(const Shape& shape, double density, double sweep_radius);
 
   std::vector<double> mass_, inverse_mass_, inertia_, inverse_inertia_, area_;
-  std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_, core_reach_;
+  std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_, core_reach_, travel_;
   std::vector<std::size_t> offset_{0};
   std::vector<Vec2> body_vertices_, world_vertices_, orientation_;
   std::vector<EdgeFrame> body_edges_, world_edges_;  // same offsets as the vertices

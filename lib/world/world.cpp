@@ -64,6 +64,11 @@ void World::set_feature_lists(bool on) {
   update_neighbours();
 }
 
+void World::set_separations(bool on) {
+  separations_ = on;
+  if (!on) std::ranges::fill(contacts_.clearance(), 0.0);  // a world without them holds none
+}
+
 double resolve_time_step(const Scene& scene, const Particles& particles) {
   if (scene.integrator.dt_factor) return *scene.integrator.dt_factor * std::sqrt(particles.min_mass() / scene.contact.k_n);
   return scene.integrator.dt;
@@ -609,6 +614,9 @@ void World::pair_forces(const Law& law, double dt) {
   const std::size_t n = P.size();
   const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
   const bool timing = threaded_ && omp_in_parallel() && pair_balance_.timing();
+  [[maybe_unused]] const bool certified = separations_;
+  [[maybe_unused]] const std::span<const double> travel = P.travel();
+  [[maybe_unused]] const std::span<double> clearance = contacts_.clearance();
   for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto block_start = timing ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
     EnergyFlows block_flows;
@@ -623,6 +631,12 @@ void World::pair_forces(const Law& law, double dt) {
         if (c.state.touching || c.state.springs) c.state.release();
         continue;
       }
+      // Certified apart (a separation found earlier that the two have not
+      // travelled since): the narrow phase would find nothing, and the
+      // released state it would leave is the one it has.
+      if constexpr (Law::kSeparations)
+        if (certified && !c.state.touching && c.state.springs == 0 && travel[c.i] + travel[c.j] < clearance[p])
+          continue;
       EnergyFlows flows;
       const Vec2 xi = P.position[c.i], xj = P.position[c.j];
       auto apply = [&](const Vec2& point, const Vec2& f) {
@@ -639,11 +653,27 @@ void World::pair_forces(const Law& law, double dt) {
       else
         active = evaluate();
       if (active) add_flows(block_flows, flows);
+      if constexpr (Law::kSeparations)
+        if (certified && !active) clearance[p] = certify(law.normal(), c.i, c.j);
     }
     pair_flows_[static_cast<std::size_t>(b)] = block_flows;
     if (timing)
       pair_balance_.record(b, std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start).count());
   }
+}
+
+// The clearance of a pair found not touching: travel(i) + travel(j) now plus
+// the normal part's bound on their distance, rounded down (1 − 2⁻⁵⁰ covers
+// the sum's rounding and that of the test against it); 0 when the bound is
+// 0. Until the two have travelled that far they cannot touch: each vertex
+// has moved less than its particle's travel since, and a polygon lies in the
+// hull of its vertices.
+template <class Normal>
+double World::certify(const Normal& normal, std::uint32_t i, std::uint32_t j) const {
+  const double gap = normal.separation_bound(bodies_[i], bodies_[j]);
+  if (!(gap > 0)) return 0;
+  const auto travel = particles_.travel();
+  return (travel[i] + travel[j] + gap) * (1 - 0x1p-50);
 }
 
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall

@@ -95,6 +95,12 @@ class World {
   // and benchmarks).
   void set_feature_lists(bool on);
   bool feature_lists() const { return feature_lists_; }
+  // Separation certificates (law A; geometry/separation.hpp): a pair found
+  // apart is not evaluated again until its particles have travelled the gap.
+  // On by default; off, every pair is evaluated every step: the same bits,
+  // slower (for tests and benchmarks).
+  void set_separations(bool on);
+  bool separations() const { return separations_; }
   bool event_restart() const { return events_.enabled; }
   const EventCounts& event_counts() const { return events_.counts; }
 
@@ -207,6 +213,8 @@ class World {
   void correct_walls();
   template <class Law>
   void pair_forces(const Law& law, double dt);
+  template <class Normal>
+  double certify(const Normal& normal, std::uint32_t i, std::uint32_t j) const;
   template <class Law>
   void wall_forces(const Law& law, double dt);
   void sum_forces();
@@ -227,6 +235,7 @@ class World {
   std::vector<ParticlePair> candidates_;
   FeatureLists features_;  // per pair of contacts_, when feature_lists_
   bool feature_lists_ = false;
+  bool separations_ = true;
   // One pair's contribution to the forces of a step (see pair_forces): zero
   // when it does not touch, so the sums add every slot without a test.
   struct PairResult {
