@@ -1,9 +1,7 @@
 #include "geometry/separation.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace sprat {
@@ -45,11 +43,6 @@ double separation_bound(std::span<const Vec2> P, std::span<const Vec2> Q) {
     for (const Vec2& v : V) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double extent = (hi - lo).cwiseAbs().maxCoeff();
   return std::max(0.0, gap * (1 - 1e-12) - 1e-12 * extent);
-}
-
-double add_rounded_up(double a, double b) {
-  const double s = a + b;  // within half an ulp of the exact sum
-  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(s) + 1);
 }
 
 }  // namespace sprat

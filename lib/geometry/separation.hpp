@@ -9,6 +9,8 @@
 // and it must cost less than the intersection it saves. CGAL's exact
 // distance is the test oracle but costs microseconds a pair; FCL's GJK
 // distance is a floating-point estimate with no bound on its error.
+#include <bit>
+#include <cstdint>
 #include <span>
 
 #include "geometry/vec.hpp"
@@ -30,6 +32,10 @@ double separation_bound(std::span<const Vec2> P, std::span<const Vec2> Q);
 
 // a + b rounded upwards (a, b ≥ 0, finite): an upper bound however the sum
 // rounds, for accumulating distances that a bound must not lose.
-double add_rounded_up(double a, double b);
+// (Inline: it is in the world-vertex update of every particle and step.)
+inline double add_rounded_up(double a, double b) {
+  const double s = a + b;  // within half an ulp of the exact sum
+  return std::bit_cast<double>(std::bit_cast<std::uint64_t>(s) + 1);
+}
 
 }  // namespace sprat
