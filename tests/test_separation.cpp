@@ -10,13 +10,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "geometry/separation.hpp"
+#include "geometry/polygon.hpp"
 #include "packing/sample.hpp"
+#include "system/particles.hpp"
 #include "world/world.hpp"
 
 namespace {
@@ -121,6 +124,36 @@ TEST(SeparationBound, AddRoundedUpIsNeverBelowTheExactSum) {
     const double s = sprat::add_rounded_up(a, b);
     ASSERT_GE(CGAL::Exact_rational(s), CGAL::Exact_rational(a) + CGAL::Exact_rational(b)) << a << " + " << b;
     ASSERT_LE(s, std::nextafter(std::nextafter(a + b, 1e300), 1e300)) << "more than an ulp above";
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(sprat::add_rounded_up(inf, 1.0), inf);
+  EXPECT_EQ(sprat::add_rounded_up(1.0, inf), inf);
+  EXPECT_EQ(sprat::add_rounded_up(std::numeric_limits<double>::max(), std::numeric_limits<double>::max()), inf);
+}
+
+// Particles::travel: finite from the first update on (the cache starts at
+// zero, not at whatever memory held), and each update adds the largest
+// distance a vertex moved, to rounding, never less.
+TEST(SeparationBound, TravelIsTheLargestVertexDisplacement) {
+  sprat::Particles p;
+  const std::vector<Vec2> a = {{0, 0}, {1, 0}, {1.2, 0.8}, {0.1, 1}}, b = {{2, 0}, {3, 0}, {2.5, 1}};
+  p.add(sprat::ConvexPolygon::from_world(a), 1.0);
+  p.add(sprat::ConvexPolygon::from_world(b), 1.0);
+  p.update_world_vertices();
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_TRUE(std::isfinite(p.travel()[i])) << i;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const std::vector<Vec2> before(p.world_vertices(0).begin(), p.world_vertices(0).end());
+    const double travel = p.travel()[0];
+    p.position[0] += std::ldexp(1.0, -static_cast<int>(30 * (unit(rng) + 1))) * Vec2(unit(rng), unit(rng));
+    p.angle[0] += 1e-3 * unit(rng);
+    p.update_world_vertices();
+    double moved = 0;
+    for (std::size_t v = 0; v < before.size(); ++v) moved = std::max(moved, (p.world_vertices(0)[v] - before[v]).norm());
+    const double added = p.travel()[0] - travel;
+    EXPECT_GE(added, moved * (1 - 1e-15)) << k;  // the subtraction above rounds too
+    EXPECT_LE(added, moved * (1 + 1e-9) + 4 * std::numeric_limits<double>::epsilon() * travel) << k;
   }
 }
 

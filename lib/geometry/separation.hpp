@@ -11,6 +11,7 @@
 // distance is a floating-point estimate with no bound on its error.
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "geometry/vec.hpp"
@@ -30,11 +31,12 @@ namespace sprat {
 // taken before the products), bounded here by 1e-12 E.
 double separation_bound(std::span<const Vec2> P, std::span<const Vec2> Q);
 
-// a + b rounded upwards (a, b ≥ 0, finite): an upper bound however the sum
-// rounds, for accumulating distances that a bound must not lose.
+// a + b rounded upwards (a, b ≥ 0): an upper bound however the sum rounds,
+// for accumulating distances that a bound must not lose; +∞ stays +∞.
 // (Inline: it is in the world-vertex update of every particle and step.)
 inline double add_rounded_up(double a, double b) {
   const double s = a + b;  // within half an ulp of the exact sum
+  if (!(s < std::numeric_limits<double>::infinity())) return s;
   return std::bit_cast<double>(std::bit_cast<std::uint64_t>(s) + 1);
 }
 

@@ -39,7 +39,7 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   core_reach_.push_back(reach);
   travel_.push_back(sweep_radius > 0 ? std::numeric_limits<double>::infinity() : 0.0);
   offset_.push_back(body_vertices_.size());
-  world_vertices_.resize(body_vertices_.size());
+  world_vertices_.resize(body_vertices_.size(), Vec2::Zero());  // Eigen leaves a Vec2 unset; the travel reads them
   lane_offset_.push_back(lane_offset_.back() + (sweep_radius > 0 ? 0 : lane_count(shape.vertices().size())));
   lane_x_.resize(lane_offset_.back()), lane_y_.resize(lane_offset_.back());
   box_.emplace_back();
