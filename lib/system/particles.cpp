@@ -83,17 +83,18 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
         world_edge[k] = {rotate_fused(body_edge[k].tangent, c, s), body_edge[k].length};
       }
     } else {  // law A: the coordinate arrays and box of intersect_convex, the travel too
-      double moved = 0;  // the largest squared distance a vertex moved
+      // The largest |Δx| + |Δy| of a vertex (≥ its distance moved; the
+      // distance itself needed a root per particle: 3 % of a Table-1 step).
+      double moved = 0;
       for (std::size_t k = first_vertex; k < end_vertex; ++k) {
         const Vec2 w = x + rotate_fused(body[k], c, s);
-        moved = std::max(moved, (w - world[k]).squaredNorm());
+        moved = std::max(moved, std::abs(w.x() - world[k].x()) + std::abs(w.y() - world[k].y()));
         world[k] = w;
       }
-      // 1 + 2⁻⁴⁰ covers the rounding of the differences, squares, sum and
-      // root; a vertex that is not finite (max drops NaN) has moved without bound.
+      // 1 + 2⁻⁴⁰ covers the rounding of the differences and their sum; a
+      // vertex that is not finite (max drops NaN) has moved without bound.
       const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(c) && std::isfinite(s);
-      travel_[i] = finite ? add_rounded_up(travel_[i], std::sqrt(moved) * (1 + 0x1p-40))
-                          : std::numeric_limits<double>::infinity();
+      travel_[i] = finite ? add_rounded_up(travel_[i], moved * (1 + 0x1p-40)) : std::numeric_limits<double>::infinity();
       const VertexLanes lanes =
           make_vertex_lanes(world_vertices(i), lane_x_.data() + lane_offset_[i], lane_y_.data() + lane_offset_[i]);
       box_[i] = {lanes.lo, lanes.hi};
