@@ -9,10 +9,9 @@ void ContactTable::rebuild(const std::vector<ParticlePair>& candidates, std::siz
   clearance_scratch_.clear();
   // Headroom: the two buffers swap at every rebuild, and a table whose size
   // wobbles must not reallocate each time (no allocation once warm).
-  if (scratch_.capacity() < candidates.size()) {
-    scratch_.reserve(candidates.size() + candidates.size() / 4);
-    clearance_scratch_.reserve(scratch_.capacity());
-  }
+  if (scratch_.capacity() < candidates.size()) scratch_.reserve(candidates.size() + candidates.size() / 4);
+  if (clearance_scratch_.capacity() < candidates.size())  // apart: a restore sizes clearance_ alone
+    clearance_scratch_.reserve(candidates.size() + candidates.size() / 4);
   // Both lists are sorted by (i, j): one merge pass carries the history over.
   std::size_t old = 0;
   // Each entry is built in place, copied whole or zeroed once (a pair's
