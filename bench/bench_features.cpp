@@ -9,7 +9,9 @@
 // multiply-add per particle, the same work as a branch on it; switching it on
 // in this packing changes the packing, not the cost), and walls (absent from
 // the step when disabled, but a packing held by walls cannot be timed
-// without them: it flies apart).
+// without them: it flies apart). Also law A without its separation
+// certificates (World::set_separations(false): every candidate pair
+// evaluated every step; the same bits, see tests/test_separation.cpp).
 //
 //   build/bench/bench_features [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
@@ -29,7 +31,7 @@ sprat::Scene packing(const std::string& law) {
   return sprat::speed_packing(s, law, 1600);
 }
 
-enum class Off { nothing, friction, damping };
+enum class Off { nothing, friction, damping, separations };
 
 void BM_Step(benchmark::State& state, const std::string& law, Off off) {
   omp_set_num_threads(1);
@@ -42,6 +44,7 @@ void BM_Step(benchmark::State& state, const std::string& law, Off off) {
   if (off == Off::friction) s.contact.tangential = "none";
   if (off == Off::damping) s.contact.gamma_n = s.contact.gamma_t = 0;
   sprat::World w = sprat::World::from_scene(s);
+  if (off == Off::separations) w.set_separations(false);
   w.walls().hold_all(true);
   w.initialise();
   for (int k = 0; k < 50; ++k) w.step();
@@ -57,6 +60,7 @@ void BM_Step(benchmark::State& state, const std::string& law, Off off) {
 BENCHMARK_CAPTURE(BM_Step, lawA_all, std::string("overlap_area"), Off::nothing);
 BENCHMARK_CAPTURE(BM_Step, lawA_no_friction, std::string("overlap_area"), Off::friction);
 BENCHMARK_CAPTURE(BM_Step, lawA_no_damping, std::string("overlap_area"), Off::damping);
+BENCHMARK_CAPTURE(BM_Step, lawA_no_separations, std::string("overlap_area"), Off::separations);
 BENCHMARK_CAPTURE(BM_Step, lawB_all, std::string("spheropolygon"), Off::nothing);
 BENCHMARK_CAPTURE(BM_Step, lawB_no_friction, std::string("spheropolygon"), Off::friction);
 BENCHMARK_CAPTURE(BM_Step, lawB_no_damping, std::string("spheropolygon"), Off::damping);
