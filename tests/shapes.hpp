@@ -91,4 +91,17 @@ inline DampedDisks damped_disks(Scene s, double r, double gap, double zeta) {
   return {s, tc, std::exp(-gamma * tc / 2)};
 }
 
+// A world's state, bit for bit, for tests that compare two runs: each
+// particle's position, angle and angular velocity, the walls' positions and
+// forces, the energy ledger's normal work, damping and sliding.
+inline std::vector<double> state_bits(const World& w) {
+  std::vector<double> bits;
+  const Particles& p = w.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    bits.insert(bits.end(), {p.position[i].x(), p.position[i].y(), p.angle[i], p.angular_velocity[i]});
+  for (int k = 0; k < kWallCount; ++k) bits.insert(bits.end(), {w.walls().position[k], w.walls().force[k]});
+  bits.insert(bits.end(), {w.energy().normal_work, w.energy().damping, w.energy().sliding});
+  return bits;
+}
+
 }  // namespace sprat::test

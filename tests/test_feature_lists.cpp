@@ -17,6 +17,7 @@
 #include "contact_models/spheropolygon/spheropolygon.hpp"
 #include "neighbours/feature_lists.hpp"
 #include "packing/sample.hpp"
+#include "shapes.hpp"
 #include "system/particles.hpp"
 #include "world/world.hpp"
 
@@ -147,11 +148,7 @@ RunResult run(const std::string& tangential, bool lists, int steps) {
   EXPECT_EQ(w.feature_lists(), lists);
   for (int k = 0; k < steps; ++k) w.step();
   RunResult r;
-  const Particles& p = w.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    r.bits.insert(r.bits.end(), {p.position[i].x(), p.position[i].y(), p.angle[i], p.angular_velocity[i]});
-  for (int k = 0; k < kWallCount; ++k) r.bits.insert(r.bits.end(), {w.walls().position[k], w.walls().force[k]});
-  r.bits.insert(r.bits.end(), {w.energy().normal_work, w.energy().damping, w.energy().sliding});
+  r.bits = test::state_bits(w);
   r.builds = w.neighbour_builds();
   return r;
 }

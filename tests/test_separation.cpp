@@ -16,9 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "geometry/separation.hpp"
 #include "geometry/polygon.hpp"
+#include "geometry/separation.hpp"
 #include "packing/sample.hpp"
+#include "shapes.hpp"
 #include "system/particles.hpp"
 #include "world/world.hpp"
 
@@ -160,8 +161,8 @@ TEST(SeparationBound, TravelIsTheLargestVertexDisplacement) {
 namespace {
 
 // A 20 × 20 law-A sample packed closer than touching (spacing 0.99) inside
-// walls set inside it, under gravity: it pushes itself apart and settles,
-// pairs open and close, the lists are rebuilt many times.
+// walls set inside it: it pushes itself apart, pairs open and close, the
+// lists are rebuilt many times.
 struct RunResult {
   std::vector<double> bits;
   std::uint64_t builds = 0;
@@ -181,11 +182,7 @@ RunResult run(const std::string& tangential, bool separations, int steps) {
   w.set_separations(separations);
   for (int k = 0; k < steps; ++k) w.step();
   RunResult r;
-  const sprat::Particles& p = w.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    r.bits.insert(r.bits.end(), {p.position[i].x(), p.position[i].y(), p.angle[i], p.angular_velocity[i]});
-  for (int k = 0; k < sprat::kWallCount; ++k) r.bits.insert(r.bits.end(), {w.walls().position[k], w.walls().force[k]});
-  r.bits.insert(r.bits.end(), {w.energy().normal_work, w.energy().damping, w.energy().sliding});
+  r.bits = sprat::test::state_bits(w);
   for (const sprat::PairContact& c : w.contacts().pairs()) r.bits.insert(r.bits.end(), {c.state.fn, c.state.ft});
   r.builds = w.neighbour_builds();
   const auto clearance = w.contacts().clearance();
