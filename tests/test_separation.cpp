@@ -168,8 +168,9 @@ struct RunResult {
   std::uint64_t builds = 0;
   std::size_t certificates = 0;  // pairs holding one at the end
 };
-RunResult run(const std::string& tangential, bool separations, int steps) {
+RunResult run(const std::string& tangential, bool separations, int steps, const std::string& scheme = "gear5") {
   sprat::Scene s;
+  s.integrator.scheme = scheme;
   sprat::SampleSettings sample;
   sample.cells_x = sample.cells_y = 20;
   sample.spacing = 0.99;
@@ -201,6 +202,18 @@ TEST_P(WorldSeparations, SameBitsAsEvaluatingEveryPair) {
   EXPECT_GT(certified.builds, 5u) << "the lists should have been rebuilt along the run";
   EXPECT_GT(certified.certificates, 50u) << "a test of nothing: no pair was certified apart";
   EXPECT_EQ(evaluated.certificates, 0u);
+  ASSERT_EQ(certified.bits.size(), evaluated.bits.size());
+  std::size_t differ = 0;
+  for (std::size_t k = 0; k < certified.bits.size(); ++k) differ += certified.bits[k] != evaluated.bits[k];
+  EXPECT_EQ(differ, 0u);
+}
+
+// CVODE's right-hand side skips the certified pairs too (World::pair_rates),
+// and certifies the pairs its trial states find apart.
+TEST(WorldSeparations, SameBitsWithCvode) {
+  const RunResult certified = run("cundall_strack", true, 40, "cvode_bdf");
+  const RunResult evaluated = run("cundall_strack", false, 40, "cvode_bdf");
+  EXPECT_GT(certified.certificates, 50u) << "a test of nothing: no pair was certified apart";
   ASSERT_EQ(certified.bits.size(), evaluated.bits.size());
   std::size_t differ = 0;
   for (std::size_t k = 0; k < certified.bits.size(); ++k) differ += certified.bits[k] != evaluated.bits[k];

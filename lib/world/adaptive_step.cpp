@@ -125,17 +125,29 @@ template <class Law>
 void World::pair_rates(const Law& law, const double* xi, double* dxi, EnergyFlows& power) {
   Particles& P = particles_;
   const auto pairs = contacts_.pairs();
+  [[maybe_unused]] const std::span<const double> travel = P.travel();
+  [[maybe_unused]] const std::span<double> clearance = contacts_.clearance();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const PairContact& c = pairs[p];
     const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
     if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) continue;
+    // Certified apart (see pair_forces): no point, so nothing to add; a
+    // spring without a point keeps its rate of 0. The trial states move the
+    // vertices through update_world_vertices, whose travel counts them.
+    if constexpr (Law::kSeparations)
+      if (separations_ && travel[c.i] + travel[c.j] < clearance[p]) continue;
     const std::uint32_t i = c.i, j = c.j, off = adaptive_.pair_offset[p];
-    law.rates(body(i), body(j), c.state, xi + off, dxi + off, power, [&](const Vec2& point, const Vec2& f) {
+    const Body bi = body(i), bj = body(j);
+    bool touched = false;
+    law.rates(bi, bj, c.state, xi + off, dxi + off, power, [&](const Vec2& point, const Vec2& f) {
+      touched = true;
       P.force[j] += f;
       P.force[i] -= f;
       P.torque[j] += cross(Vec2(point - P.position[j]), f);
       P.torque[i] -= cross(Vec2(point - P.position[i]), f);
     });
+    if constexpr (Law::kSeparations)
+      if (separations_ && !touched) clearance[p] = certify(law.normal(), bi, bj, i, j);
   }
 }
 

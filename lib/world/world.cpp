@@ -654,26 +654,12 @@ void World::pair_forces(const Law& law, double dt) {
         active = evaluate();
       if (active) add_flows(block_flows, flows);
       if constexpr (Law::kSeparations)
-        if (certified && !active) clearance[p] = certify(law.normal(), c.i, c.j);
+        if (certified && !active) clearance[p] = certify(law.normal(), bodies_[c.i], bodies_[c.j], c.i, c.j);
     }
     pair_flows_[static_cast<std::size_t>(b)] = block_flows;
     if (timing)
       pair_balance_.record(b, std::chrono::duration<double>(std::chrono::steady_clock::now() - block_start).count());
   }
-}
-
-// The clearance of a pair found not touching: travel(i) + travel(j) now plus
-// the normal part's bound on their distance, rounded down (1 − 2⁻⁵⁰ covers
-// the sum's rounding and that of the test against it); 0 when the bound is
-// 0. Until the two have travelled that far they cannot touch: each vertex
-// has moved less than its particle's travel since, and a polygon lies in the
-// hull of its vertices.
-template <class Normal>
-double World::certify(const Normal& normal, std::uint32_t i, std::uint32_t j) const {
-  const double gap = normal.separation_bound(bodies_[i], bodies_[j]);
-  if (!(gap > 0)) return 0;
-  const auto travel = particles_.travel();
-  return (travel[i] + travel[j] + gap) * (1 - 0x1p-50);
 }
 
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall

@@ -214,7 +214,7 @@ class World {
   template <class Law>
   void pair_forces(const Law& law, double dt);
   template <class Normal>
-  double certify(const Normal& normal, std::uint32_t i, std::uint32_t j) const;
+  double certify(const Normal& normal, const Body& bi, const Body& bj, std::uint32_t i, std::uint32_t j) const;
   template <class Law>
   void wall_forces(const Law& law, double dt);
   void sum_forces();
@@ -334,5 +334,19 @@ class World {
 
 // Δt from the scene: dt_factor · √(m_min/k_n) when dt_factor is set, else dt.
 double resolve_time_step(const Scene& scene, const Particles& particles);
+
+// The clearance of a pair found not touching: travel(i) + travel(j) now plus
+// the normal part's bound on their distance, rounded down (1 − 2⁻⁵⁰ covers
+// the sum's rounding and that of the test against it); 0 when the bound is
+// 0. Until the two have travelled that far they cannot touch: each vertex
+// has moved less than its particle's travel since, and a polygon lies in the
+// hull of its vertices.
+template <class Normal>
+inline double World::certify(const Normal& normal, const Body& bi, const Body& bj, std::uint32_t i, std::uint32_t j) const {
+  const double gap = normal.separation_bound(bi, bj);
+  if (!(gap > 0)) return 0;
+  const auto travel = particles_.travel();
+  return (travel[i] + travel[j] + gap) * (1 - 0x1p-50);
+}
 
 }  // namespace sprat
