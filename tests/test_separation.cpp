@@ -134,7 +134,8 @@ TEST(SeparationBound, AddRoundedUpIsNeverBelowTheExactSum) {
 
 // Particles::travel: finite from the first update on (the cache starts at
 // zero, not at whatever memory held), and each update adds at least the
-// largest distance a vertex moved and at most √2 times it (|Δx| + |Δy|).
+// largest distance a vertex moved and at most twice it (the largest |Δx|
+// plus the largest |Δy|).
 TEST(SeparationBound, TravelIsTheLargestVertexDisplacement) {
   sprat::Particles p;
   const std::vector<Vec2> a = {{0, 0}, {1, 0}, {1.2, 0.8}, {0.1, 1}}, b = {{2, 0}, {3, 0}, {2.5, 1}};
@@ -154,7 +155,7 @@ TEST(SeparationBound, TravelIsTheLargestVertexDisplacement) {
     for (std::size_t v = 0; v < before.size(); ++v) moved = std::max(moved, (p.world_vertices(0)[v] - before[v]).norm());
     const double added = p.travel()[0] - travel;
     EXPECT_GE(added, moved * (1 - 1e-15)) << k;  // the subtraction above rounds too
-    EXPECT_LE(added, std::numbers::sqrt2 * moved * (1 + 1e-9) + 4 * std::numeric_limits<double>::epsilon() * travel) << k;
+    EXPECT_LE(added, 2 * moved * (1 + 1e-9) + 4 * std::numeric_limits<double>::epsilon() * travel) << k;
   }
 }
 

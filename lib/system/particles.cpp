@@ -83,14 +83,16 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
         world_edge[k] = {rotate_fused(body_edge[k].tangent, c, s), body_edge[k].length};
       }
     } else {  // law A: the coordinate arrays and box of intersect_convex, the travel too
-      // The largest |Δx| + |Δy| of a vertex (≥ its distance moved; the
-      // distance itself needed a root per particle: 3 % of a Table-1 step).
-      double moved = 0;
+      // The largest |Δx| plus the largest |Δy| of the vertices (≥ each
+      // one's distance moved; the distance itself needed a root per
+      // particle: 3 % of a Table-1 step; both maxima in one vector max).
+      Vec2 most = Vec2::Zero();
       for (std::size_t k = first_vertex; k < end_vertex; ++k) {
         const Vec2 w = x + rotate_fused(body[k], c, s);
-        moved = std::max(moved, std::abs(w.x() - world[k].x()) + std::abs(w.y() - world[k].y()));
+        most = most.cwiseMax((w - world[k]).cwiseAbs());
         world[k] = w;
       }
+      const double moved = most.x() + most.y();
       // 1 + 2⁻⁴⁰ covers the rounding of the differences and their sum; a
       // vertex that is not finite (max drops NaN) has moved without bound.
       const bool finite = std::isfinite(x.x()) && std::isfinite(x.y()) && std::isfinite(c) && std::isfinite(s);
