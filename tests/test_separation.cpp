@@ -116,6 +116,38 @@ TEST(SeparationBound, VertexFacingAnEdgeGivesTheGap) {
   EXPECT_EQ(sprat::separation_bound(square, overlapping), 0.0);
 }
 
+// Degenerate neighbours, where rounding decides: unit squares side by side,
+// corner to corner and one above the other, at gaps from 0 (shared edge or
+// corner) through a few ulps to 10⁻⁶, near the origin and 10⁴ from it,
+// turned by small angles about the pair's middle (so the gaps are not
+// representable). The bound is never above the exact distance, and 0 for
+// every pair that touches.
+TEST(SeparationBound, TouchingAndNearlyTouchingSquares) {
+  int checked = 0;
+  for (const double far : {0.0, 1e4})
+    for (const double gap : {0.0, 1e-15, 1e-12, 1e-9, 1e-6})
+      for (const Vec2& step : {Vec2(1, 0), Vec2(1, 1), Vec2(0, 1)})
+        for (const double turn : {0.0, 1e-9, 0.3}) {
+          const Vec2 o(far, far);
+          const Poly a = {o, o + Vec2(1, 0), o + Vec2(1, 1), o + Vec2(0, 1)};
+          Poly b = a;
+          for (Vec2& v : b) v += step + gap * step.normalized();
+          const Vec2 middle = o + 0.5 * (step + Vec2(1, 1));
+          const double c = std::cos(turn), s = std::sin(turn);
+          Poly P = a, Q = b;
+          for (Vec2& v : P) v = middle + sprat::rotate(v - middle, c, s);
+          for (Vec2& v : Q) v = middle + sprat::rotate(v - middle, c, s);
+          const double bound = sprat::separation_bound(P, Q);
+          const Exact::FT d2 = exact_squared_distance(P, Q);
+          ASSERT_LE(Exact::FT(bound) * Exact::FT(bound), d2) << "far " << far << " gap " << gap << " turn " << turn;
+          if (d2 == 0) {
+            EXPECT_EQ(bound, 0.0);
+          }
+          ++checked;
+        }
+  EXPECT_EQ(checked, 90);
+}
+
 TEST(SeparationBound, AddRoundedUpIsNeverBelowTheExactSum) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -136,7 +168,7 @@ TEST(SeparationBound, AddRoundedUpIsNeverBelowTheExactSum) {
 // zero, not at whatever memory held), and each update adds at least the
 // largest distance a vertex moved and at most twice it (the largest |Δx|
 // plus the largest |Δy|).
-TEST(SeparationBound, TravelIsTheLargestVertexDisplacement) {
+TEST(SeparationBound, TravelBoundsEveryVertexDisplacement) {
   sprat::Particles p;
   const std::vector<Vec2> a = {{0, 0}, {1, 0}, {1.2, 0.8}, {0.1, 1}}, b = {{2, 0}, {3, 0}, {2.5, 1}};
   p.add(sprat::ConvexPolygon::from_world(a), 1.0);
