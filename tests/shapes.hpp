@@ -1,5 +1,6 @@
 #pragma once
 // Shapes the tests build their scenes from.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -102,6 +103,14 @@ inline std::vector<double> state_bits(const World& w) {
   for (int k = 0; k < kWallCount; ++k) bits.insert(bits.end(), {w.walls().position[k], w.walls().force[k]});
   bits.insert(bits.end(), {w.energy().normal_work, w.energy().damping, w.energy().sliding});
   return bits;
+}
+
+// How many of the first min(a.size(), b.size()) values differ (the callers
+// assert the sizes).
+inline std::size_t differing(const std::vector<double>& a, const std::vector<double>& b) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) n += a[k] != b[k];
+  return n;
 }
 
 }  // namespace sprat::test

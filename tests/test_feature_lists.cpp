@@ -163,9 +163,7 @@ TEST_P(WorldFeatureLists, SameBitsAsTheFullScan) {
   const RunResult listed = run(GetParam(), true, 3000), scanned = run(GetParam(), false, 3000);
   EXPECT_GT(listed.builds, 5u) << "the lists should have been rebuilt along the run";
   ASSERT_EQ(listed.bits.size(), scanned.bits.size());
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < listed.bits.size(); ++k) differ += listed.bits[k] != scanned.bits[k];
-  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(test::differing(listed.bits, scanned.bits), 0u);
 }
 
 // Built in parts (as the threads of a step build them: FeatureLists::begin,

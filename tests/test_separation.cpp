@@ -236,9 +236,7 @@ TEST_P(WorldSeparations, SameBitsAsEvaluatingEveryPair) {
   EXPECT_GT(certified.certificates, 50u) << "a test of nothing: no pair was certified apart";
   EXPECT_EQ(evaluated.certificates, 0u);
   ASSERT_EQ(certified.bits.size(), evaluated.bits.size());
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < certified.bits.size(); ++k) differ += certified.bits[k] != evaluated.bits[k];
-  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(sprat::test::differing(certified.bits, evaluated.bits), 0u);
 }
 
 // CVODE's right-hand side skips the certified pairs too (World::pair_rates),
@@ -248,7 +246,5 @@ TEST(WorldSeparations, SameBitsWithCvode) {
   const RunResult evaluated = run("cundall_strack", false, 40, "cvode_bdf");
   EXPECT_GT(certified.certificates, 50u) << "a test of nothing: no pair was certified apart";
   ASSERT_EQ(certified.bits.size(), evaluated.bits.size());
-  std::size_t differ = 0;
-  for (std::size_t k = 0; k < certified.bits.size(); ++k) differ += certified.bits[k] != evaluated.bits[k];
-  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(sprat::test::differing(certified.bits, evaluated.bits), 0u);
 }
