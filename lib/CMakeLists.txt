@@ -13,6 +13,7 @@ add_library(sprat_core STATIC
   system/contact_table.cpp
   neighbours/feature_lists.cpp
   neighbours/verlet_list.cpp
+  neighbours/aabb_tree.cpp
   integrators/gear.cpp
   integrators/verlet.cpp
   integrators/cvode.cpp
@@ -24,7 +25,7 @@ add_library(sprat_core STATIC
 target_include_directories(sprat_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sprat_core
   PUBLIC Eigen3::Eigen fmt::fmt
-  PRIVATE PkgConfig::SLEEF CGAL::CGAL tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial OpenMP::OpenMP_CXX sprat_warnings)
+  PRIVATE PkgConfig::SLEEF CGAL::CGAL fcl tomlplusplus::tomlplusplus SUNDIALS::cvode SUNDIALS::nvecserial OpenMP::OpenMP_CXX sprat_warnings)
 
 add_library(sprat_lib STATIC
   packing/sample.cpp

@@ -20,6 +20,7 @@
 #include <random>
 #include <string>
 
+#include "neighbours/verlet_list.hpp"
 #include "world/world.hpp"
 
 namespace {
@@ -149,3 +150,41 @@ TEST(NoAllocation, CounterSeesAllocations) {
 }
 
 }  // namespace
+
+// The broad phase's other backends once warm: FCL's tree refitted and
+// rebalanced as the particles move (its incremental balance reuses its
+// nodes), and every pair tested. A mixture of grains a factor 20 apart, as
+// the tree is chosen for.
+TEST(NoAllocation, TreeAndEveryPairRebuildsAllocateNothingOnceWarm) {
+  for (const BroadPhase backend : {BroadPhase::aabb_tree, BroadPhase::all_pairs}) {
+    Particles p;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int k = 0; k < 1000; ++k) {
+      const double r = k % 100 == 0 ? 0.5 : 0.025, a = 2 * std::numbers::pi * u(rng);
+      const Vec2 c(6 * u(rng), 6 * u(rng));
+      const std::vector<Vec2> v{c + r * Vec2(std::cos(a), std::sin(a)), c + r * Vec2(std::cos(a + 2.1), std::sin(a + 2.1)),
+                                c + r * Vec2(std::cos(a + 4.2), std::sin(a + 4.2))};
+      (void)p.add(ConvexPolygon::from_world(v), 1000.0);
+    }
+    VerletSettings s;
+    s.broad_phase = backend;
+    VerletList list(s);
+    std::vector<ParticlePair> pairs;
+    std::normal_distribution<double> step(0, 0.01);
+    auto stir = [&] {
+      for (Vec2& x : p.position) x += Vec2(step(rng), step(rng));
+    };
+    for (int k = 0; k < 20; ++k) list.build(p, pairs), stir();
+    pairs.reserve(2 * pairs.size());  // room for the list to grow as the grains wander
+    allocations = 0;
+    for (int k = 0; k < 50; ++k) {
+      stir();
+      counting = true;
+      list.build(p, pairs);
+      counting = false;
+    }
+    EXPECT_EQ(list.last_backend(), backend);
+    EXPECT_EQ(allocations.load(), 0) << "heap allocations in 50 warm builds, backend " << static_cast<int>(backend);
+  }
+}

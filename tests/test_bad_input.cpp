@@ -260,7 +260,9 @@ Particles triangles(const std::vector<Vec2>& centres) {
 }  // namespace
 
 TEST(FuzzRegression, NeighbourGridStaysSmallWhenParticlesFlyApart) {
-  VerletList list;
+  VerletSettings cells;
+  cells.broad_phase = BroadPhase::cell_list;  // the grid under test (three particles would get every pair)
+  VerletList list(cells);
   std::vector<ParticlePair> pairs;
   // Neighbours near the origin, one particle 1 km away: the grid used to be
   // 4096 cells along x for three particles.

@@ -1,23 +1,28 @@
 #pragma once
 // Broad phase: a Verlet list of particle pairs whose bounding circles come
-// within a skin of each other, built with a cell list and rebuilt only when
-// some particle has moved more than half the skin since the last build.
+// within a skin of each other, rebuilt only when some particle has moved
+// more than half the skin since the last build. A build finds the pairs with
+// a cell list, FCL's AABB tree (very polydisperse samples) or every pair
+// (tiny scenes), chosen from the cell list's own test count (BroadPhase).
 // Bounding circles are centred on the centroid, so rotation never invalidates
 // the list; feature lists (feature_lists.hpp) need every vertex within half
 // the skin, which `bound_rotation` adds to the rebuild test.
 #include <cstdint>
 #include <vector>
 
+#include "neighbours/aabb_tree.hpp"
+#include "neighbours/particle_pair.hpp"
 #include "system/particles.hpp"
 
 namespace sprat {
 
-struct ParticlePair {
-  std::uint32_t i, j;  // i < j
-  friend bool operator<(const ParticlePair& a, const ParticlePair& b) {
-    return a.i != b.i ? a.i < b.i : a.j < b.j;
-  }
-  friend bool operator==(const ParticlePair&, const ParticlePair&) = default;
+// How a build finds the pairs. Every backend returns the same sorted list,
+// so the choice changes no result, only the time.
+enum class BroadPhase {
+  automatic,  // all_pairs for tiny scenes, else cell_list or aabb_tree by the cell list's own test count
+  cell_list,  // cells of side 2 R_max + skin: ~n tests for a packing of like sizes
+  aabb_tree,  // FCL's dynamic AABB tree (aabb_tree.hpp): ~n log n however the sizes spread
+  all_pairs,  // every pair tested: n(n − 1)/2, no set-up
 };
 
 struct VerletSettings {
@@ -38,6 +43,7 @@ struct VerletSettings {
   bool adapt = false;
   double min_skin_factor = 0.015;
   double target_steps = 50;
+  BroadPhase broad_phase = BroadPhase::automatic;
 };
 
 class VerletList {
@@ -66,11 +72,21 @@ class VerletList {
   double skin() const { return skin_; }
   double skin_factor() const { return factor_; }  // of the next build
   std::uint64_t builds() const { return builds_; }
-  // Cells of the last build's grid (at most ~12 per particle).
+  // Cells of the last build's grid (at most ~12 per particle; 0 when the
+  // build did not bucket).
   std::size_t cells() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
+  // The backend the last build used (never automatic).
+  BroadPhase last_backend() const { return last_backend_; }
+  // The pair tests the cell list makes (or would have made) on the last
+  // bucketed build; 0 when its positions were not finite.
+  std::uint64_t cell_tests() const { return cell_tests_; }
 
  private:
   void adapt_skin();
+  // Buckets the particles into cells (cell_start_, cell_items_); returns the
+  // number of pair tests the cell list would make.
+  std::uint64_t bucket(const Particles& p);
+  void cell_list_pairs(const Particles& p, std::vector<ParticlePair>& pairs) const;
 
   VerletSettings settings_;
   double factor_ = 0;  // the skin of the next build, in largest bounding radii
@@ -80,6 +96,10 @@ class VerletList {
   std::vector<Vec2> reference_;
   std::vector<double> reference_angle_;  // with bound_rotation
   std::vector<std::uint32_t> cell_start_, cell_items_, fill_;  // fill_: the bucket cursors of a build
+  std::int64_t nx_ = 0, ny_ = 0;                               // the grid of the last bucketing
+  std::uint64_t cell_tests_ = 0;
+  AabbTree tree_;
+  BroadPhase last_backend_ = BroadPhase::cell_list;
   std::uint64_t builds_ = 0;
 };
 
