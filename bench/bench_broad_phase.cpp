@@ -46,7 +46,8 @@ sprat::Particles lattice(int n) {
   const int side = static_cast<int>(std::ceil(std::sqrt(n)));
   sprat::Particles p;
   for (int k = 0; k < n; ++k)
-    (void)p.add(hexagon(Vec2(k % side + jitter(rng), static_cast<double>(k / side) + jitter(rng)), 0.5, turn(rng)), 1000.0);
+    (void)p.add(hexagon(Vec2(k % side + jitter(rng), static_cast<double>(k / side) + jitter(rng)), 0.5, turn(rng)),
+                1000.0);
   return p;
 }
 
@@ -67,7 +68,8 @@ sprat::Particles bidisperse(int n, double q) {
   std::vector<Vec2> at;
   std::vector<double> placed;
   auto range = [&](double lo, double hi) {
-    return std::pair{std::clamp(static_cast<int>(lo / cell), 0, cells - 1), std::clamp(static_cast<int>(hi / cell), 0, cells - 1)};
+    return std::pair{std::clamp(static_cast<int>(lo / cell), 0, cells - 1),
+                     std::clamp(static_cast<int>(hi / cell), 0, cells - 1)};
   };
   sprat::Particles p;
   for (double r : radius) {

@@ -163,7 +163,8 @@ TEST(NoAllocation, TreeAndEveryPairRebuildsAllocateNothingOnceWarm) {
     for (int k = 0; k < 1000; ++k) {
       const double r = k % 100 == 0 ? 0.5 : 0.025, a = 2 * std::numbers::pi * u(rng);
       const Vec2 c(6 * u(rng), 6 * u(rng));
-      const std::vector<Vec2> v{c + r * Vec2(std::cos(a), std::sin(a)), c + r * Vec2(std::cos(a + 2.1), std::sin(a + 2.1)),
+      const std::vector<Vec2> v{c + r * Vec2(std::cos(a), std::sin(a)),
+                                c + r * Vec2(std::cos(a + 2.1), std::sin(a + 2.1)),
                                 c + r * Vec2(std::cos(a + 4.2), std::sin(a + 4.2))};
       (void)p.add(ConvexPolygon::from_world(v), 1000.0);
     }

@@ -14,7 +14,10 @@
 
 #include "geometry/polygon.hpp"
 #include "neighbours/verlet_list.hpp"
+#include "packing/sample.hpp"
+#include "shapes.hpp"
 #include "system/particles.hpp"
+#include "world/world.hpp"
 
 namespace {
 
@@ -178,4 +181,66 @@ TEST(BroadPhase, NonFinitePositionsKeepTheCellList) {
   b = build(p, BroadPhase::automatic, 0.015);
   EXPECT_EQ(b.used, BroadPhase::cell_list);
   EXPECT_EQ(b.pairs, by_definition(p, b.skin));
+}
+
+namespace {
+
+// A law-A world of a mixture: five hexagons of radius 0.5 m among ≈ 900 of
+// radius 0.05 m on a lattice around them, all moving at 2 m/s in random
+// directions inside held walls, so pairs open and close and the lists are
+// rebuilt.
+std::vector<double> stirred_mixture(BroadPhase backend, BroadPhase& used, std::uint64_t& builds) {
+  sprat::Scene s;
+  s.contact.law = "overlap_area";
+  s.integrator.scheme = "verlet";
+  s.integrator.dt_factor = 0.05;
+  s.gravity.enabled = false;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> turn(0, 2 * std::numbers::pi);
+  auto hexagon = [&](const Vec2& c, double r) {
+    sprat::ParticleSpec spec;
+    const double phase = turn(rng), heading = turn(rng);
+    for (int k = 0; k < 6; ++k)
+      spec.vertices.push_back(c + r * Vec2(std::cos(phase + k * std::numbers::pi / 3),
+                                           std::sin(phase + k * std::numbers::pi / 3)));
+    spec.velocity = 2.0 * Vec2(std::cos(heading), std::sin(heading));
+    s.particles.push_back(spec);
+  };
+  const std::vector<Vec2> large{{1, 1}, {3, 1}, {2, 2}, {1, 3}, {3, 3}};
+  for (const Vec2& c : large) hexagon(c, 0.5);
+  for (double x = 0.06; x < 4; x += 0.11)
+    for (double y = 0.06; y < 4; y += 0.11) {
+      bool free = true;
+      for (const Vec2& c : large) free = free && (Vec2(x, y) - c).norm() > 0.56;
+      if (free) hexagon(Vec2(x, y), 0.05);
+    }
+  s.walls.position = sprat::enclosing_walls(sprat::scene_particles(s), 0.0);
+  sprat::World w = sprat::World::from_scene(s);
+  w.walls().hold_all(true);
+  w.set_broad_phase(backend);
+  w.initialise();
+  for (int k = 0; k < 1000; ++k) w.step();
+  used = w.broad_phase_used();
+  builds = w.neighbour_builds();
+  std::vector<double> bits = sprat::test::state_bits(w);
+  for (const sprat::PairContact& c : w.contacts().pairs()) bits.insert(bits.end(), {c.state.fn, c.state.ft});
+  return bits;
+}
+
+}  // namespace
+
+// The world through each backend: the same bits (the pair lists are the
+// same, so nothing downstream can tell), and automatic takes the tree here.
+TEST(BroadPhase, AWorldStepsTheSameWhateverTheBackend) {
+  BroadPhase used{};
+  std::uint64_t builds = 0;
+  const std::vector<double> automatic = stirred_mixture(BroadPhase::automatic, used, builds);
+  EXPECT_EQ(used, BroadPhase::aabb_tree);
+  EXPECT_GT(builds, 3u) << "the lists should have been rebuilt along the run";
+  for (BroadPhase backend : {BroadPhase::cell_list, BroadPhase::aabb_tree, BroadPhase::all_pairs}) {
+    const std::vector<double> other = stirred_mixture(backend, used, builds);
+    EXPECT_EQ(used, backend);
+    ASSERT_EQ(other.size(), automatic.size()) << static_cast<int>(backend);
+    EXPECT_EQ(sprat::test::differing(other, automatic), 0u) << static_cast<int>(backend);
+  }
 }

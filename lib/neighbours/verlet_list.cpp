@@ -129,7 +129,9 @@ std::uint64_t VerletList::bucket(const Particles& p) {
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[static_cast<std::size_t>(cell_of(p.position[i]) + 1)];
   // The tests the pair sweep below would make, from the counts alone.
   std::uint64_t tests = 0;
-  auto count = [&](std::int64_t x, std::int64_t y) { return std::uint64_t{cell_start_[static_cast<std::size_t>(y * nx + x + 1)]}; };
+  auto count = [&](std::int64_t x, std::int64_t y) {
+    return std::uint64_t{cell_start_[static_cast<std::size_t>(y * nx + x + 1)]};
+  };
   for (std::int64_t cy = 0; cy < ny; ++cy)
     for (std::int64_t cx = 0; cx < nx; ++cx) {
       const std::uint64_t here = count(cx, cy);

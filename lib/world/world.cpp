@@ -30,10 +30,11 @@ namespace {
 // summed: the skin follows the motion for every law (law A, Table 1 on two
 // threads: 7.04–7.15 s a cycle against 7.26–7.37 with the fixed skin,
 // session 23; before the thinner floor, no gain was measured).
-VerletSettings neighbour_settings(bool feature_lists) {
+VerletSettings neighbour_settings(bool feature_lists, BroadPhase backend) {
   VerletSettings s;
   s.bound_rotation = feature_lists;
   s.adapt = true;
+  s.broad_phase = backend;
   return s;
 }
 }  // namespace
@@ -60,7 +61,13 @@ World::World(Particles particles, std::optional<Walls> walls, const ContactSetti
 void World::set_feature_lists(bool on) {
   const bool possible = std::visit([](const auto& law) { return std::decay_t<decltype(law)>::kFeatureLists; }, law_);
   feature_lists_ = on && possible;
-  verlet_.set_settings(neighbour_settings(feature_lists_));
+  verlet_.set_settings(neighbour_settings(feature_lists_, broad_phase_));
+  update_neighbours();
+}
+
+void World::set_broad_phase(BroadPhase backend) {
+  broad_phase_ = backend;
+  verlet_.set_settings(neighbour_settings(feature_lists_, broad_phase_));
   update_neighbours();
 }
 

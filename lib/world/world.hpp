@@ -101,6 +101,11 @@ class World {
   // slower (for tests and benchmarks).
   void set_separations(bool on);
   bool separations() const { return separations_; }
+  // The broad phase's backend (neighbours/verlet_list.hpp; automatic by
+  // default). Every backend finds the same pairs: the same bits, another
+  // speed (for tests and benchmarks). Restarts the adaptive skin.
+  void set_broad_phase(BroadPhase backend);
+  BroadPhase broad_phase_used() const { return verlet_.last_backend(); }  // by the last build
   bool event_restart() const { return events_.enabled; }
   const EventCounts& event_counts() const { return events_.counts; }
 
@@ -232,6 +237,7 @@ class World {
   Integrator integrator_;  // the scheme and its histories (blocks: translation 2N, rotation N, walls 4)
   std::vector<double> translation_acceleration_, rotation_acceleration_;
   VerletList verlet_;
+  BroadPhase broad_phase_ = BroadPhase::automatic;
   std::vector<ParticlePair> candidates_;
   FeatureLists features_;  // per pair of contacts_, when feature_lists_
   bool feature_lists_ = false;
