@@ -12,6 +12,8 @@
 // without them: it flies apart). Also law A without its separation
 // certificates (World::set_separations(false): every candidate pair
 // evaluated every step; the same bits, see tests/test_separation.cpp).
+// And the narrow-phase kernels alone on the same worlds
+// (World::narrow_phase_only), to set the whole step against them.
 //
 //   build/bench/bench_features [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
@@ -33,7 +35,7 @@ sprat::Scene packing(const std::string& law) {
 
 enum class Off { nothing, friction, damping, separations };
 
-void BM_Step(benchmark::State& state, const std::string& law, Off off) {
+sprat::World warm_world(const std::string& law, Off off) {
   omp_set_num_threads(1);
   static const sprat::Scene a = packing("overlap_area"), b = packing("spheropolygon");
   sprat::Scene s = law == "overlap_area" ? a : b;
@@ -48,10 +50,26 @@ void BM_Step(benchmark::State& state, const std::string& law, Off off) {
   w.walls().hold_all(true);
   w.initialise();
   for (int k = 0; k < 50; ++k) w.step();
+  return w;
+}
+
+void BM_Step(benchmark::State& state, const std::string& law, Off off) {
+  sprat::World w = warm_world(law, off);
   for (auto _ : state) w.step();
   int touching = 0;
   for (const sprat::PairContact& c : w.contacts().pairs()) touching += c.state.touching;
   state.counters["touching_pairs"] = touching;
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(w.particles().size()));
+}
+
+// The narrow-phase kernels alone on the same world (World::narrow_phase_only:
+// the points of the pairs and walls a step evaluates, no forces): BM_Step
+// over this is the step's cost over its kernels' (issue 7: at most 1.5).
+void BM_NarrowPhase(benchmark::State& state, const std::string& law) {
+  sprat::World w = warm_world(law, Off::nothing);
+  std::size_t points = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(points = w.narrow_phase_only());
+  state.counters["points"] = static_cast<double>(points);
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(w.particles().size()));
 }
 
@@ -64,5 +82,7 @@ BENCHMARK_CAPTURE(BM_Step, lawA_no_separations, std::string("overlap_area"), Off
 BENCHMARK_CAPTURE(BM_Step, lawB_all, std::string("spheropolygon"), Off::nothing);
 BENCHMARK_CAPTURE(BM_Step, lawB_no_friction, std::string("spheropolygon"), Off::friction);
 BENCHMARK_CAPTURE(BM_Step, lawB_no_damping, std::string("spheropolygon"), Off::damping);
+BENCHMARK_CAPTURE(BM_NarrowPhase, lawA_kernels_only, std::string("overlap_area"));
+BENCHMARK_CAPTURE(BM_NarrowPhase, lawB_kernels_only, std::string("spheropolygon"));
 
 BENCHMARK_MAIN();

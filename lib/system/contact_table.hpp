@@ -77,6 +77,7 @@ class ContactTable {
   // certifies separations, see World::pair_forces). 0 for a new entry: no
   // certificate.
   std::span<double> clearance() { return clearance_; }
+  std::span<const double> clearance() const { return clearance_; }
   ContactState& wall(std::size_t particle, int w) { return wall_[particle * static_cast<std::size_t>(walls_) + static_cast<std::size_t>(w)]; }
   const ContactState& wall(std::size_t particle, int w) const {
     return wall_[particle * static_cast<std::size_t>(walls_) + static_cast<std::size_t>(w)];

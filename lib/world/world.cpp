@@ -669,6 +669,44 @@ void World::pair_forces(const Law& law, double dt) {
   }
 }
 
+std::size_t World::narrow_phase_only() const {
+  return std::visit([&](const auto& law) { return narrow_phase_points(law); }, law_);
+}
+
+// pair_forces' and wall_forces' loops with the law's normal part alone.
+template <class Law>
+std::size_t World::narrow_phase_points(const Law& law) const {
+  const Particles& P = particles_;
+  const auto pairs = contacts_.pairs();
+  [[maybe_unused]] const std::span<const double> travel = P.travel();
+  [[maybe_unused]] const std::span<const double> clearance = contacts_.clearance();
+  std::size_t points = 0;
+  auto count = [&](const ContactPoint&) { ++points; };
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const PairContact& c = pairs[p];
+    const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
+    if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) continue;
+    if constexpr (Law::kSeparations)
+      if (separations_ && !c.state.touching && c.state.springs == 0 && travel[c.i] + travel[c.j] < clearance[p])
+        continue;
+    if constexpr (Law::kFeatureLists)
+      if (feature_lists_) {
+        law.normal().points(bodies_[c.i], bodies_[c.j], features_.of(p), count);
+        continue;
+      }
+    law.normal().points(bodies_[c.i], bodies_[c.j], count);
+  }
+  const bool masked = near_walls_.size() == P.size();
+  for (int w = 0; w < (walls_ ? kWallCount : 0); ++w) {
+    const WallBody wall = wall_body(w);
+    for (std::size_t k = 0; k < P.size(); ++k)
+      if ((!masked || (near_walls_[k] >> w & 1u)) &&
+          wall.inward.dot(P.position[k]) - P.bounding_radius(k) < wall.offset)
+        law.normal().points(bodies_[k], wall, count);
+  }
+  return points;
+}
+
 // Particle i against the walls, one slot per (i, w) as for pairs: the wall
 // is "j" (force_j: on the wall; torque_i: on the particle). The flags are a
 // separate array: most particles touch no wall, and neither their slots nor

@@ -106,6 +106,13 @@ class World {
   // speed (for tests and benchmarks). Restarts the adaptive skin.
   void set_broad_phase(BroadPhase backend);
   BroadPhase broad_phase_used() const { return verlet_.last_backend(); }  // by the last build
+  // The narrow-phase kernels alone, for benchmarks (issue 7: the whole step
+  // within 1.5× of them): the contact points of every pair and wall contact
+  // the step evaluates (after the same bounding-circle, certificate and
+  // wall-reach tests), found by the law's normal part on the bodies of the
+  // last force evaluation and counted — no force, spring, damping, sum or
+  // integration. Returns the number of points.
+  std::size_t narrow_phase_only() const;
   bool event_restart() const { return events_.enabled; }
   const EventCounts& event_counts() const { return events_.counts; }
 
@@ -222,6 +229,8 @@ class World {
   double certify(const Normal& normal, const Body& bi, const Body& bj, std::uint32_t i, std::uint32_t j) const;
   template <class Law>
   void wall_forces(const Law& law, double dt);
+  template <class Law>
+  std::size_t narrow_phase_points(const Law& law) const;
   void sum_forces();
   Body body(std::size_t i) const;
   // body(i) for every particle, built once per force evaluation: the pair
