@@ -50,9 +50,11 @@ class ComposedLaw {
     state.fn = state.ft = state.overlap = 0;
     state.points = 0;
     state.sliding = false;
-    // Points held back for spring continuation (no storage unless used).
-    [[maybe_unused]] std::conditional_t<Tangential::kHasHistory && kContinues,
-                                        std::array<ContactPoint, kMaxDeferred>, std::array<ContactPoint, 0>> deferred;
+    // Points held back for spring continuation (no storage unless used; not
+    // constructed: zeroing eight points a pair was 2.3 % of a law-B step
+    // with friction, session 28).
+    [[maybe_unused]] std::conditional_t<Tangential::kHasHistory && kContinues, std::array<HeldPoint, kMaxDeferred>,
+                                        std::array<HeldPoint, 0>> deferred;
     [[maybe_unused]] int held = 0;
     const double m_eff = Damping::kActive ? effective_mass(i.mass, j.mass) : 0.0;  // once per pair, not per point
     normal_.points(i, j, near..., [&](const ContactPoint& g) {
@@ -60,7 +62,7 @@ class ComposedLaw {
         Spring* s = find_spring(state, g.feature, seen);
         if constexpr (kContinues) {
           if (!s && held < kMaxDeferred) {
-            deferred[static_cast<std::size_t>(held++)] = g;
+            deferred[static_cast<std::size_t>(held++)].point = g;
             return;
           }
         }
@@ -73,7 +75,7 @@ class ComposedLaw {
     });
     if constexpr (Tangential::kHasHistory && kContinues) {
       for (int k = 0; k < held; ++k) {
-        const ContactPoint& g = deferred[static_cast<std::size_t>(k)];
+        const ContactPoint& g = deferred[static_cast<std::size_t>(k)].point;
         Spring scratch;
         Spring* s = continued_spring(state, g.feature, seen);
         if (!s) s = new_spring(state, g, seen, scratch, i, j);
@@ -175,6 +177,13 @@ class ComposedLaw {
     { Normal::continues(f, f) } -> std::convertible_to<bool>;
   };
   static constexpr int kMaxDeferred = 8;
+  // Room for one held-back point, left unconstructed until assigned.
+  struct HeldPoint {
+    union {
+      ContactPoint point;
+    };
+    HeldPoint() {}  // NOLINT(modernize-use-equals-default): `= default` would construct the point
+  };
 
   // One contact point with its spring `s` (nullptr without history).
   template <class Other, class Apply>
