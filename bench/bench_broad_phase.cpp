@@ -2,15 +2,16 @@
 // dynamic AABB tree, every pair): one VerletList::build — the pair list of
 // bounding circles within the skin, sorted — on
 //   packing/N:   N hexagons of one size on a jittered square lattice (a dense
-//                packing's neighbourhoods: what every sample of the paper is);
+//                packing's neighbourhoods, like the paper's Voronoi samples);
 //   mixQ/N:      N hexagons of two sizes a factor Q apart, each size half of
 //                the area (so Q² small grains to a large one), placed at
 //                random without overlaps, the large first, to an area fraction
 //                of 0.5 (very polydisperse samples, where a cell sized for the
 //                large grains holds ≈ Q²/5 small ones).
 // The skin is the adaptive skin's floor (0.015 of the largest radius, what a
-// slow packing runs with). Counters: pairs and cell-list tests per particle,
-// and the backend `automatic` picks (0 cell list, 1 tree, 2 every pair).
+// slow packing runs with). Counters: pairs per particle, the cell list's
+// tests per particle per log2 n (what `automatic` decides by), and the
+// backend it picks (0 cell list, 1 tree, 2 every pair).
 //
 //   build/bench/bench_broad_phase [--benchmark_filter=mix]
 #include <benchmark/benchmark.h>
