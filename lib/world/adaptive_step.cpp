@@ -129,8 +129,7 @@ void World::pair_rates(const Law& law, const double* xi, double* dxi, EnergyFlow
   [[maybe_unused]] const std::span<double> clearance = contacts_.clearance();
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const PairContact& c = pairs[p];
-    const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
-    if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) continue;
+    if (circles_apart(c)) continue;
     // Certified apart (see pair_forces): no point, so nothing to add; a
     // spring without a point keeps its rate of 0. The trial states move the
     // vertices through update_world_vertices, whose travel counts them.
@@ -157,7 +156,7 @@ void World::wall_rates(const Law& law, const double* xi, double* dxi, EnergyFlow
   const std::array<WallBody, 4> wall = {wall_body(0), wall_body(1), wall_body(2), wall_body(3)};
   for (std::size_t i = 0; i < P.size(); ++i)
     for (int w = 0; w < kWallCount; ++w) {
-      if (wall[w].inward.dot(P.position[i]) - P.bounding_radius(i) >= wall[w].offset) continue;
+      if (beyond_wall(i, wall[w])) continue;
       const std::uint32_t off = adaptive_.wall_offset[i * kWallCount + static_cast<std::size_t>(w)];
       law.rates(body(i), wall[w], contacts_.wall(i, w), xi + off, dxi + off, power,
                 [&](const Vec2& point, const Vec2& f) {

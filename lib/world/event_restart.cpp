@@ -83,8 +83,7 @@ void World::contact_structure(std::vector<StructureKey>& out) const {
   const Particles& P = particles_;
   std::visit([&](const auto& law) {
     for (const PairContact& c : contacts_.pairs()) {
-      const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);  // the cull of pair_forces
-      if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) continue;
+      if (circles_apart(c)) continue;  // the cull of pair_forces
       law.structure(body(c.i), body(c.j), [&](std::uint32_t feature, std::uint8_t branch) {
         out.push_back({c.i, c.j, feature, branch});
       });
@@ -95,7 +94,7 @@ void World::contact_structure(std::vector<StructureKey>& out) const {
   std::visit([&](const auto& law) {
     for (std::size_t i = 0; i < P.size(); ++i)
       for (int w = 0; w < kWallCount; ++w) {
-        if (wall[w].inward.dot(P.position[i]) - P.bounding_radius(i) >= wall[w].offset) continue;  // wall_forces' cull
+        if (beyond_wall(i, wall[w])) continue;  // wall_forces' cull
         law.structure(body(i), wall[w], [&](std::uint32_t feature, std::uint8_t branch) {
           out.push_back({static_cast<std::uint32_t>(i), ~static_cast<std::uint32_t>(w), feature, branch});
         });

@@ -631,7 +631,9 @@ void World::pair_forces(const Law& law, double dt) {
     for (std::size_t p = contacts_.first_as_i(first); p < contacts_.first_as_i(end); ++p) {
       PairContact& c = pairs[p];
       PairResult& r = pair_result_[p];
-      // Bounding circles apart: no narrow phase needed.
+      // Bounding circles apart: no narrow phase needed. (circles_apart's test,
+      // written out: through the member instead of P, GCC compiled the full
+      // scan's anchored law-B loop to other bits — test_feature_lists.)
       const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
       r = PairResult{};
       if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
@@ -642,8 +644,7 @@ void World::pair_forces(const Law& law, double dt) {
       // travelled since): the narrow phase would find nothing, and the
       // released state it would leave is the one it has.
       if constexpr (Law::kSeparations)
-        if (certified && !c.state.touching && c.state.springs == 0 && travel[c.i] + travel[c.j] < clearance[p])
-          continue;
+        if (certified && certified_apart(c.state, travel[c.i] + travel[c.j], clearance[p])) continue;
       EnergyFlows flows;
       const Vec2 xi = P.position[c.i], xj = P.position[c.j];
       auto apply = [&](const Vec2& point, const Vec2& f) {
@@ -684,11 +685,9 @@ std::size_t World::narrow_phase_points(const Law& law) const {
   auto count = [&](const ContactPoint&) { ++points; };
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const PairContact& c = pairs[p];
-    const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
-    if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) continue;
+    if (circles_apart(c)) continue;
     if constexpr (Law::kSeparations)
-      if (separations_ && !c.state.touching && c.state.springs == 0 && travel[c.i] + travel[c.j] < clearance[p])
-        continue;
+      if (separations_ && certified_apart(c.state, travel[c.i] + travel[c.j], clearance[p])) continue;
     if constexpr (Law::kFeatureLists)
       if (feature_lists_) {
         law.normal().points(bodies_[c.i], bodies_[c.j], features_.of(p), count);
@@ -700,9 +699,7 @@ std::size_t World::narrow_phase_points(const Law& law) const {
   for (int w = 0; w < (walls_ ? kWallCount : 0); ++w) {
     const WallBody wall = wall_body(w);
     for (std::size_t k = 0; k < P.size(); ++k)
-      if ((!masked || (near_walls_[k] >> w & 1u)) &&
-          wall.inward.dot(P.position[k]) - P.bounding_radius(k) < wall.offset)
-        law.normal().points(bodies_[k], wall, count);
+      if ((!masked || (near_walls_[k] >> w & 1u)) && !beyond_wall(k, wall)) law.normal().points(bodies_[k], wall, count);
   }
   return points;
 }
@@ -733,7 +730,7 @@ void World::wall_forces(const Law& law, double dt) {
       for (unsigned near = masked ? near_walls_[k] : (1u << kWallCount) - 1; near != 0; near &= near - 1) {
         const int w = std::countr_zero(near);
         const std::size_t slot = k * kWallSlots + static_cast<std::size_t>(w);
-        if (wall[w].inward.dot(P.position[k]) - P.bounding_radius(k) >= wall[w].offset) {
+        if (beyond_wall(k, wall[w])) {
           release_wall(k, w);
           continue;
         }

@@ -231,6 +231,19 @@ class World {
   void wall_forces(const Law& law, double dt);
   template <class Law>
   std::size_t narrow_phase_points(const Law& law) const;
+  // The culls every contact loop shares: bounding circles apart (no narrow
+  // phase), a particle's bounding circle beyond a wall, and a pair certified
+  // apart that the step leaves as it is (released, no spring; see pair_forces).
+  bool circles_apart(const PairContact& c) const {
+    const double reach = particles_.bounding_radius(c.i) + particles_.bounding_radius(c.j);
+    return (particles_.position[c.j] - particles_.position[c.i]).squaredNorm() >= reach * reach;
+  }
+  bool beyond_wall(std::size_t k, const WallBody& w) const {
+    return w.inward.dot(particles_.position[k]) - particles_.bounding_radius(k) >= w.offset;
+  }
+  static bool certified_apart(const ContactState& s, double travelled, double clearance) {
+    return !s.touching && s.springs == 0 && travelled < clearance;
+  }
   void sum_forces();
   Body body(std::size_t i) const;
   // body(i) for every particle, built once per force evaluation: the pair
