@@ -24,8 +24,8 @@ struct Body {
   double radius;  // sweep radius (spheropolygons; 0 for law A)
   // Cached per step by Particles (law B): the world-frame edge frames and the
   // largest vertex distance from the position. A body built without them
-  // (empty span, negative reach) has them computed per pair.
-  std::span<const EdgeFrame> edges = {};
+  // (null arrays, negative reach) has them computed per pair.
+  EdgeFrames edges = {};
   double core_reach = -1;
   // Cached per step by Particles (law A): the vertices as intersect_convex's
   // coordinate arrays and box; null arrays: made per pair.

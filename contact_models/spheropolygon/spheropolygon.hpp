@@ -181,8 +181,8 @@ class SpheropolygonNormal {
   template <class Emit>
   void points(const Body& i, const Body& j, std::span<const NearItem> near, Emit&& emit) const {
     const std::size_t ni = i.vertices.size(), nj = j.vertices.size();
-    if ((ni == 1 && nj == 1) || i.edges.size() < edge_count(ni) || j.edges.size() < edge_count(nj) ||
-        i.core_reach < 0 || j.core_reach < 0) {
+    if ((ni == 1 && nj == 1) || (edge_count(ni) > 0 && !i.edges.tangent) ||
+        (edge_count(nj) > 0 && !j.edges.tangent) || i.core_reach < 0 || j.core_reach < 0) {
       points(i, j, emit);  // disk–disk, or bodies without the cached frames
       return;
     }
@@ -195,9 +195,8 @@ class SpheropolygonNormal {
       const double cull = b.core_reach + reach;
       const Vec2 v = a.vertices[k];
       if (!((v - b.position).squaredNorm() < cull * cull)) continue;
-      const EdgeFrame& f = b.edges[e];
-      if (!(std::abs(line_offset(f, v - b.vertices[e])) < reach)) continue;
-      try_vertex_edge(a, b, k, e, b.edges.size(), f, vertex_of_j, reach, emit);
+      if (!(std::abs(line_offset(b.edges.tangent[e], v - b.vertices[e])) < reach)) continue;
+      try_vertex_edge(a, b, k, e, edge_count(b.vertices.size()), b.edges[e], vertex_of_j, reach, emit);
     }
   }
 
@@ -213,17 +212,20 @@ class SpheropolygonNormal {
   template <class Emit>
   void vertices_against_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Emit& emit) const {
     if (edge_count(b.vertices.size()) == 0) return;
-    std::array<EdgeFrame, kMaxPolygonVertices> local;
+    LocalFrames local;
     scan(a, b, frames_of(b, local), core_reach_of(b), vertex_of_j, reach, emit);
   }
 
   // b's edge frames: the cached ones, or computed into `local` for a body
   // built without the cache (tests, fuzzers).
-  static std::span<const EdgeFrame> frames_of(const Body& b, std::array<EdgeFrame, kMaxPolygonVertices>& local) {
-    const std::size_t edges = edge_count(b.vertices.size());
-    if (b.edges.size() >= edges) return b.edges.first(edges);
-    edge_frames(b.vertices, local);
-    return {local.data(), edges};
+  struct LocalFrames {
+    std::array<Vec2, kMaxPolygonVertices> tangent;
+    std::array<double, kMaxPolygonVertices> length;
+  };
+  static EdgeFrames frames_of(const Body& b, LocalFrames& local) {
+    if (b.edges.tangent) return b.edges;
+    edge_frames(b.vertices, local.tangent.data(), local.length.data());
+    return {local.tangent.data(), local.length.data()};
   }
   // The largest distance of b's vertices from its position: the cached one,
   // or from the vertices for a body built without the cache.
@@ -236,20 +238,17 @@ class SpheropolygonNormal {
 
   // Signed distance of V = edge start + w from the edge's line (positive
   // outside): the scan's line test and the feature lists' use the same bits.
-  static double line_offset(const EdgeFrame& f, const Vec2& w) {
-    return f.tangent.y() * w.x() - f.tangent.x() * w.y();
-  }
+  static double line_offset(const Vec2& tangent, const Vec2& w) { return tangent.y() * w.x() - tangent.x() * w.y(); }
 
   // The scan of vertices_against_edges with b's edge frames and core reach.
   template <class Emit>
-  void scan(const Body& a, const Body& b, std::span<const EdgeFrame> frame, double core, bool vertex_of_j,
-            double reach, Emit& emit) const {
-    const std::size_t edges = frame.size();
+  void scan(const Body& a, const Body& b, EdgeFrames f, double core, bool vertex_of_j, double reach,
+            Emit& emit) const {
+    const std::size_t edges = edge_count(b.vertices.size());
     const double cull = core + reach, cull2 = cull * cull;
-    const EdgeFrame* f = frame.data();
     for (std::uint32_t inside = inside_mask(a.vertices, b.position, cull2); inside != 0;) {
       const std::size_t k = take_lowest(inside);
-      for (std::uint32_t near = line_mask(a.vertices[k], b.vertices.data(), f, edges, reach); near != 0;) {
+      for (std::uint32_t near = line_mask(a.vertices[k], b.vertices.data(), f.tangent, edges, reach); near != 0;) {
         const std::size_t e = take_lowest(near);
         try_vertex_edge(a, b, k, e, edges, f[e], vertex_of_j, reach, emit);
       }
@@ -267,11 +266,11 @@ class SpheropolygonNormal {
       inside |= static_cast<std::uint32_t>((vertices[k] - centre).squaredNorm() < cull2) << k;
     return inside;
   }
-  static std::uint32_t line_mask(const Vec2& v, const Vec2* corner, const EdgeFrame* f, std::size_t edges,
+  static std::uint32_t line_mask(const Vec2& v, const Vec2* corner, const Vec2* tangent, std::size_t edges,
                                  double reach) {
     std::uint32_t near = 0;
     for (std::size_t e = 0; e < edges; ++e)
-      near |= static_cast<std::uint32_t>(std::abs(line_offset(f[e], v - corner[e])) < reach) << e;
+      near |= static_cast<std::uint32_t>(std::abs(line_offset(tangent[e], v - corner[e])) < reach) << e;
     return near;
   }
   // The index of the lowest set bit of a non-zero mask, cleared.
@@ -306,21 +305,21 @@ class SpheropolygonNormal {
   static void near_vertices_edges(const Body& a, const Body& b, bool vertex_of_j, double reach, Add& add) {
     const std::size_t nb = b.vertices.size(), edges = edge_count(nb);
     if (edges == 0) return;
-    std::array<EdgeFrame, kMaxPolygonVertices> local;
-    const std::span<const EdgeFrame> frame = frames_of(b, local);
+    LocalFrames local;
+    const EdgeFrames frame = frames_of(b, local);
     const double cull = core_reach_of(b) + reach, cull2 = cull * cull;
     const double reach2 = reach * reach;
     for (std::uint32_t inside = inside_mask(a.vertices, b.position, cull2); inside != 0;) {
       const std::size_t k = take_lowest(inside);
       const Vec2 v = a.vertices[k];
-      for (std::uint32_t near = line_mask(v, b.vertices.data(), frame.data(), edges, reach); near != 0;) {
+      for (std::uint32_t near = line_mask(v, b.vertices.data(), frame.tangent, edges, reach); near != 0;) {
         const std::size_t e = take_lowest(near);
         // The segment distance from the frame: the foot of the
         // perpendicular inside the edge, else the nearer end.
         const Vec2 w = v - b.vertices[e];
-        const double u = frame[e].tangent.dot(w), s = line_offset(frame[e], w);
-        const double d2 = u <= 0                ? w.squaredNorm()
-                          : u >= frame[e].length ? (v - b.vertices[e + 1 == nb ? 0 : e + 1]).squaredNorm()
+        const double u = frame.tangent[e].dot(w), s = line_offset(frame.tangent[e], w);
+        const double d2 = u <= 0                 ? w.squaredNorm()
+                          : u >= frame.length[e] ? (v - b.vertices[e + 1 == nb ? 0 : e + 1]).squaredNorm()
                                                  : s * s;
         if (d2 < reach2) add(near_item(vertex_of_j, k, e));
       }

@@ -44,9 +44,11 @@ std::size_t Particles::add_shape(const Shape& shape, double density, double swee
   lane_x_.resize(lane_offset_.back()), lane_y_.resize(lane_offset_.back());
   box_.emplace_back();
   orientation_.emplace_back(1.0, 0.0);
-  world_edges_.resize(body_vertices_.size());
-  body_edges_.resize(body_vertices_.size());
-  edge_frames(body_vertices(size() - 1), {body_edges_.data() + offset_[size() - 1], shape.vertices().size()});
+  world_tangents_.resize(body_vertices_.size(), Vec2::Zero());
+  body_tangents_.resize(body_vertices_.size(), Vec2::Zero());
+  edge_lengths_.resize(body_vertices_.size());
+  const std::size_t first = offset_[size() - 1];
+  edge_frames(body_vertices(size() - 1), body_tangents_.data() + first, edge_lengths_.data() + first);
   return size() - 1;
 }
 
@@ -75,12 +77,12 @@ void Particles::update_world_vertices(std::size_t first, std::size_t end) {
     const std::size_t first_vertex = offset_[i], end_vertex = offset_[i + 1];
     const Vec2* body = body_vertices_.data();
     Vec2* world = world_vertices_.data();
-    if (sweep_radius_[i] > 0) {  // law B: the body-frame edge frames turned too (no root, no division)
-      const EdgeFrame* body_edge = body_edges_.data();
-      EdgeFrame* world_edge = world_edges_.data();
+    if (sweep_radius_[i] > 0) {  // law B: the edge tangents turned too (no root, no division)
+      const Vec2* body_tangent = body_tangents_.data();
+      Vec2* world_tangent = world_tangents_.data();
       for (std::size_t k = first_vertex; k < end_vertex; ++k) {
         world[k] = x + rotate_fused(body[k], c, s);
-        world_edge[k] = {rotate_fused(body_edge[k].tangent, c, s), body_edge[k].length};
+        world_tangent[k] = rotate_fused(body_tangent[k], c, s);
       }
     } else {  // law A: the coordinate arrays and box of intersect_convex, the travel too
       // The largest |Δx| plus the largest |Δy| of the vertices (≥ each

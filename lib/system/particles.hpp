@@ -54,9 +54,9 @@ class Particles {
   // World-frame edge frames (geometry/edge_frame.hpp) as of the last
   // update_world_vertices(); kept only for spheropolygons (sweep radius > 0,
   // law B), empty for bare polygons (law A does not use them).
-  std::span<const EdgeFrame> world_edges(std::size_t i) const {
+  EdgeFrames world_edges(std::size_t i) const {
     if (!(sweep_radius_[i] > 0)) return {};
-    return {world_edges_.data() + offset_[i], edge_count(offset_[i + 1] - offset_[i])};
+    return {world_tangents_.data() + offset_[i], edge_lengths_.data() + offset_[i]};
   }
   // World-frame vertices as coordinate arrays with their box (law A's
   // intersect_convex, geometry/clipping.hpp) as of the last
@@ -105,7 +105,9 @@ class Particles {
   std::vector<double> equal_area_radius_, bounding_radius_, sweep_radius_, core_reach_, travel_;
   std::vector<std::size_t> offset_{0};
   std::vector<Vec2> body_vertices_, world_vertices_, orientation_;
-  std::vector<EdgeFrame> body_edges_, world_edges_;  // same offsets as the vertices
+  // Edge frames (EdgeFrames), same offsets as the vertices.
+  std::vector<Vec2> body_tangents_, world_tangents_;
+  std::vector<double> edge_lengths_;
   std::vector<std::size_t> lane_offset_{0};             // into lane_x_, lane_y_ (lane_count per particle)
   std::vector<double> lane_x_, lane_y_;
   std::vector<std::array<Vec2, 2>> box_;                // lo, hi of the world vertices (bare polygons)
