@@ -614,12 +614,21 @@ WallBody World::wall_body(int w) const {
 // Consecutive runs that move little: each thread keeps its pairs' contact
 // states, results and feature lists in its own cache from step to step (with
 // blocks handed out dynamically they moved between the cores).
+//
+// On one thread the slots are skipped: each pair adds its result to its two
+// particles' force and torque as it is found (direct_sums), in table order —
+// the order sum_forces adds the slots in, so the same bits (see there).
 template <class Law>
 void World::pair_forces(const Law& law, double dt) {
   const Particles& P = particles_;
   const auto pairs = contacts_.pairs();
   const std::size_t n = P.size();
   const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  const bool direct = direct_sums();
+  if (direct) start_sums();
+  Vec2* force = particles_.force.data();
+  double* torque = particles_.torque.data();
+  PairResult local;
   const bool timing = threaded_ && omp_in_parallel() && pair_balance_.timing();
   [[maybe_unused]] const bool certified = separations_;
   [[maybe_unused]] const std::span<const double> travel = P.travel();
@@ -630,7 +639,13 @@ void World::pair_forces(const Law& law, double dt) {
     const auto [first, end] = block_range(b, n);
     for (std::size_t p = contacts_.first_as_i(first); p < contacts_.first_as_i(end); ++p) {
       PairContact& c = pairs[p];
-      PairResult& r = pair_result_[p];
+      PairResult& r = direct ? local : pair_result_[p];
+      // The pair's result to its particles, as sum_forces would add it.
+      const auto add_to_particles = [&] {
+        if (!direct) return;
+        force[c.j] += r.force_j, torque[c.j] += r.torque_j;
+        force[c.i] -= r.force_j, torque[c.i] += r.torque_i;
+      };
       // Bounding circles apart: no narrow phase needed. (circles_apart's test,
       // written out: through the member instead of P, GCC compiled the full
       // scan's anchored law-B loop to other bits — test_feature_lists.)
@@ -638,13 +653,17 @@ void World::pair_forces(const Law& law, double dt) {
       r = PairResult{};
       if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
         if (c.state.touching || c.state.springs) c.state.release();
+        add_to_particles();
         continue;
       }
       // Certified apart (a separation found earlier that the two have not
       // travelled since): the narrow phase would find nothing, and the
       // released state it would leave is the one it has.
       if constexpr (Law::kSeparations)
-        if (certified && certified_apart(c.state, travel[c.i] + travel[c.j], clearance[p])) continue;
+        if (certified && certified_apart(c.state, travel[c.i] + travel[c.j], clearance[p])) {
+          add_to_particles();
+          continue;
+        }
       EnergyFlows flows;
       const Vec2 xi = P.position[c.i], xj = P.position[c.j];
       auto apply = [&](const Vec2& point, const Vec2& f) {
@@ -663,6 +682,7 @@ void World::pair_forces(const Law& law, double dt) {
       if (active) add_flows(block_flows, flows);
       if constexpr (Law::kSeparations)
         if (certified && !active) clearance[p] = certify(law.normal(), bodies_[c.i], bodies_[c.j], c.i, c.j);
+      add_to_particles();
     }
     pair_flows_[static_cast<std::size_t>(b)] = block_flows;
     if (timing)
@@ -721,6 +741,7 @@ void World::wall_forces(const Law& law, double dt) {
   // Each thread its own particles' walls: sum_forces, next, reads only the
   // wall slots of the same particles, so no barrier between the two.
   const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  const bool direct = direct_sums();
   for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     WallBlock sums;
     const auto [first, end] = block_range(b, n);
@@ -735,7 +756,7 @@ void World::wall_forces(const Law& law, double dt) {
           continue;
         }
         ContactState& s = contacts_.wall(k, w);
-        PairResult& r = wall_result_[slot];
+        PairResult& r = wall_result_[slot];  // read by sum_forces, which on one thread adds it right here
         r = PairResult{};
         EnergyFlows flows;
         const Vec2 xi = P.position[k];
@@ -745,10 +766,23 @@ void World::wall_forces(const Law& law, double dt) {
         });
         wall_active_[slot] = active ? 1 : 0;
         if (!active) continue;
+        if (direct) particles_.force[k] -= r.force_j, particles_.torque[k] += r.torque_i;
         sums.force[w] += Walls::along_axis(w, r.force_j);
         add_flows(sums.flows, flows);
       }
     wall_block_[static_cast<std::size_t>(b)] = sums;
+  }
+}
+
+bool World::direct_sums() const { return !(threaded_ && omp_in_parallel()); }
+
+// Before pair_forces adds its slots directly (direct_sums): gravity, no
+// torque, as sum_forces starts each particle.
+void World::start_sums() {
+  Particles& P = particles_;
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    P.force[k] = P.mass(k) * gravity_;
+    P.torque[k] = 0;
   }
 }
 
@@ -763,6 +797,14 @@ void World::sum_forces() {
   const auto inv_i = P.inverse_inertia();
   const bool walls = walls_.has_value();
   const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
+  if (direct_sums()) {  // the loops added the slots already (pair_forces)
+    for (std::size_t k = 0; k < n; ++k) {
+      translation_acceleration_[2 * k] = P.force[k].x() * inv_m[k];
+      translation_acceleration_[2 * k + 1] = P.force[k].y() * inv_m[k];
+      rotation_acceleration_[k] = P.torque[k] * inv_i[k];
+    }
+    return;
+  }
   for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto [first, end] = block_range(b, n);
     for (std::size_t k = first; k < end; ++k) {

@@ -270,7 +270,11 @@ class World {
     Vec2 force_j = Vec2::Zero();  // on j; −force_j on i
     double torque_i = 0, torque_j = 0;
   };
-  std::vector<PairResult> pair_result_;
+  std::vector<PairResult> pair_result_;  // unused on one thread (direct_sums)
+  // One thread: the pair and wall loops add each result to its particles at
+  // once instead of through the slots (pair_forces, sum_forces).
+  bool direct_sums() const;
+  void start_sums();
   std::vector<PairResult> wall_result_;  // per (particle, wall): the wall is j
   // Per block of particles (kBlock in world.cpp): the energy flows of its
   // pairs; of its wall contacts, with their forces along each wall's axis.
