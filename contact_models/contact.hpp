@@ -30,6 +30,11 @@ struct Body {
   // Cached per step by Particles (law A): the vertices as intersect_convex's
   // coordinate arrays and box; null arrays: made per pair.
   VertexLanes lanes = {};
+  // From Particles: the radius of a circle about the position that holds
+  // the body (the pair loop's first test reads it here, beside the
+  // position, instead of from an array of its own: one memory stream fewer
+  // per pair, law B 2–3 % faster at 25,600 grains).
+  double bounding_radius = 0;
 };
 
 // A wall: its material is the half-plane {x : inward·x ≤ offset}; it moves

@@ -584,7 +584,7 @@ Body World::body(std::size_t i) const {
   return {particles_.world_vertices(i), particles_.position[i], particles_.orientation(i), particles_.velocity[i],
           particles_.angular_velocity[i], particles_.mass(i), particles_.equal_area_radius(i),
           particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i),
-          particles_.world_lanes(i)};
+          particles_.world_lanes(i), particles_.bounding_radius(i)};
 }
 
 void World::gather_block(std::ptrdiff_t b) {
@@ -647,11 +647,13 @@ void World::pair_forces(const Law& law, double dt) {
         force[c.i] -= r.force_j, torque[c.i] += r.torque_i;
       };
       // Bounding circles apart: no narrow phase needed. (circles_apart's test,
-      // written out: through the member instead of P, GCC compiled the full
-      // scan's anchored law-B loop to other bits — test_feature_lists.)
-      const double reach = P.bounding_radius(c.i) + P.bounding_radius(c.j);
+      // written out on the gathered bodies: through the member, GCC compiled
+      // the full scan's anchored law-B loop to other bits — test_feature_lists.)
+      const Body& body_i = bodies_[c.i];
+      const Body& body_j = bodies_[c.j];
+      const double reach = body_i.bounding_radius + body_j.bounding_radius;
       r = PairResult{};
-      if ((P.position[c.j] - P.position[c.i]).squaredNorm() >= reach * reach) {
+      if ((body_j.position - body_i.position).squaredNorm() >= reach * reach) {
         if (c.state.touching || c.state.springs) c.state.release();
         add_to_particles();
         continue;
@@ -665,7 +667,7 @@ void World::pair_forces(const Law& law, double dt) {
           continue;
         }
       EnergyFlows flows;
-      const Vec2 xi = P.position[c.i], xj = P.position[c.j];
+      const Vec2 xi = body_i.position, xj = body_j.position;
       auto apply = [&](const Vec2& point, const Vec2& f) {
         r.force_j += f;
         r.torque_j += cross(Vec2(point - xj), f);
