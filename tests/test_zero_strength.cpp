@@ -59,6 +59,7 @@ std::vector<std::array<double, 4>> sorted_points(const Emitted& e) {
 // in_order: the same sequence; otherwise the same points in any order.
 bool same_bits(const Emitted& a, const Emitted& b, bool in_order) {
   if (a.touching != b.touching || a.values.size() != b.values.size()) return false;
+  if (a.values.empty()) return true;  // (memcmp must not see the null data of empty vectors)
   if (in_order) return std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)) == 0;
   const auto x = sorted_points(a), y = sorted_points(b);
   return std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
