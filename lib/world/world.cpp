@@ -313,7 +313,13 @@ std::uint64_t World::fixed_steps(std::uint64_t most, const WallLoading& loading,
         bool mine = false;
         for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
           mine = predict_block(b) || mine;
-          gather_block(b);
+          // Whole bodies at a call's first step, then only what moves (a
+          // body is 192 B, its motion 56 B: the predict phase 1.5 ns a
+          // particle-step faster, session 29).
+          if (s == 0)
+            gather_block(b);
+          else
+            gather_motion(b);
         }
         if (mine) moved_now.store(true, std::memory_order_relaxed);
       }
@@ -585,6 +591,19 @@ Body World::body(std::size_t i) const {
           particles_.angular_velocity[i], particles_.mass(i), particles_.equal_area_radius(i),
           particles_.sweep_radius(i), particles_.world_edges(i), particles_.core_reach(i),
           particles_.world_lanes(i), particles_.bounding_radius(i)};
+}
+
+void World::gather_motion(std::ptrdiff_t b) {
+  const auto [first, end] = block_range(b, particles_.size());
+  const Particles& P = particles_;
+  for (std::size_t i = first; i < end; ++i) {
+    Body& body = bodies_[i];
+    body.position = P.position[i];
+    body.orientation = P.orientation(i);
+    body.velocity = P.velocity[i];
+    body.angular_velocity = P.angular_velocity[i];
+    if (body.lanes.x) body.lanes = P.world_lanes(i);
+  }
 }
 
 void World::gather_block(std::ptrdiff_t b) {

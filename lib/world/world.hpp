@@ -250,6 +250,10 @@ class World {
   // loop then reads one record per body (a body gathered from the particle
   // arrays twice per pair cost ≈ 14 % of a law-B step).
   void gather_block(std::ptrdiff_t b);
+  // gather_block's fields that change with the motion (position, frame,
+  // velocities, law A's box), for bodies gathered whole earlier in the same
+  // call of fixed_steps: nothing else changes between its steps.
+  void gather_motion(std::ptrdiff_t b);
   std::vector<Body> bodies_;
   WallBody wall_body(int w) const;
 
