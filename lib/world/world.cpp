@@ -818,44 +818,39 @@ void World::sum_forces() {
   const auto inv_i = P.inverse_inertia();
   const bool walls = walls_.has_value();
   const auto [first_block, end_block] = own_blocks(pair_balance_, threaded_, n);
-  if (direct_sums()) {  // the loops added the slots already (pair_forces)
-    for (std::size_t k = 0; k < n; ++k) {
-      translation_acceleration_[2 * k] = P.force[k].x() * inv_m[k];
-      translation_acceleration_[2 * k + 1] = P.force[k].y() * inv_m[k];
-      rotation_acceleration_[k] = P.torque[k] * inv_i[k];
-    }
-    return;
-  }
+  const bool direct = direct_sums();  // then the loops added the slots already (pair_forces)
   for (std::ptrdiff_t b = first_block; b < end_block; ++b) {
     const auto [first, end] = block_range(b, n);
     for (std::size_t k = first; k < end; ++k) {
-      Vec2 f = P.mass(k) * gravity_;
-      double t = 0;
-      // Every slot, touching or not: a pair that does not touch adds +0,
-      // which changes no sum but the sign of an exact zero, and a test per
-      // slot is a branch the predictor cannot learn in a large packing (law
-      // B, 25,600 grains: the sums took 21 ns a particle-step with it,
-      // against 7.6 at 1,600, whose pattern fits the predictor).
-      for (const std::uint32_t q : contacts_.entries_as_j(k)) {
-        f += pair_result_[q].force_j;
-        t += pair_result_[q].torque_j;
-      }
-      for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
-        f -= pair_result_[q].force_j;
-        t += pair_result_[q].torque_i;
-      }
-      if (walls)
-        for (std::size_t w = 0; w < kWallSlots; ++w) {
-          if (!wall_active_[k * kWallSlots + w]) continue;
-          const PairResult& r = wall_result_[k * kWallSlots + w];
-          f -= r.force_j;
-          t += r.torque_i;
+      if (!direct) {
+        Vec2 f = P.mass(k) * gravity_;
+        double t = 0;
+        // Every slot, touching or not: a pair that does not touch adds +0,
+        // which changes no sum but the sign of an exact zero, and a test per
+        // slot is a branch the predictor cannot learn in a large packing (law
+        // B, 25,600 grains: the sums took 21 ns a particle-step with it,
+        // against 7.6 at 1,600, whose pattern fits the predictor).
+        for (const std::uint32_t q : contacts_.entries_as_j(k)) {
+          f += pair_result_[q].force_j;
+          t += pair_result_[q].torque_j;
         }
-      P.force[k] = f;
-      P.torque[k] = t;
-      translation_acceleration_[2 * k] = f.x() * inv_m[k];
-      translation_acceleration_[2 * k + 1] = f.y() * inv_m[k];
-      rotation_acceleration_[k] = t * inv_i[k];
+        for (std::uint32_t q = contacts_.first_as_i(k); q < contacts_.end_as_i(k); ++q) {
+          f -= pair_result_[q].force_j;
+          t += pair_result_[q].torque_i;
+        }
+        if (walls)
+          for (std::size_t w = 0; w < kWallSlots; ++w) {
+            if (!wall_active_[k * kWallSlots + w]) continue;
+            const PairResult& r = wall_result_[k * kWallSlots + w];
+            f -= r.force_j;
+            t += r.torque_i;
+          }
+        P.force[k] = f;
+        P.torque[k] = t;
+      }
+      translation_acceleration_[2 * k] = P.force[k].x() * inv_m[k];
+      translation_acceleration_[2 * k + 1] = P.force[k].y() * inv_m[k];
+      rotation_acceleration_[k] = P.torque[k] * inv_i[k];
     }
   }
 }
