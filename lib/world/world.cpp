@@ -777,7 +777,7 @@ void World::wall_forces(const Law& law, double dt) {
           continue;
         }
         ContactState& s = contacts_.wall(k, w);
-        PairResult& r = wall_result_[slot];  // read by sum_forces, which on one thread adds it right here
+        PairResult& r = wall_result_[slot];  // summed by sum_forces on threads; on one thread added below
         r = PairResult{};
         EnergyFlows flows;
         const Vec2 xi = P.position[k];
